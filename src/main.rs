@@ -1,0 +1,5 @@
+//! The `render` command.
+
+fn main() {
+    std::process::exit(radfarm::cli::main());
+}

@@ -1,0 +1,1 @@
+//! Views (Radiance image.c).
