@@ -1,1 +1,0 @@
-//! Views (Radiance image.c).
