@@ -3,7 +3,7 @@
 //! present, as in CI; otherwise says it is skipped).
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use radfarm::view::View;
@@ -44,7 +44,7 @@ const POINTS: [(f64, f64); 11] = [
 /// `vwrays -i` on a 1x1 image maps input pixel (px, py) to image point
 /// (px + 0.5, py + 0.5); returns its origin and direction per point (zero
 /// when outside the view; the direction scaled by the aft distance).
-fn vwrays(bin: &PathBuf, opts: &[&str]) -> Vec<[f64; 6]> {
+fn vwrays(bin: &Path, opts: &[&str]) -> Vec<[f64; 6]> {
     let mut child = Command::new(bin.join("vwrays"))
         .args(["-i", "-fd", "-x", "1", "-y", "1", "-pa", "0"])
         .args(opts)

@@ -127,13 +127,22 @@ pub struct View {
     pub vs: f64,
     /// `-vl`: vertical lift, in image heights.
     pub vl: f64,
-    /// Computed by `setup`: horizontal image vector (Radiance's `hvec`).
+    /// What [`View::setup`] computed; stale until it is called again.
+    pub frame: ViewFrame,
+}
+
+/// The image vectors [`View::setup`] derives from a view's parameters
+/// (Radiance's `hvec`, `vvec`, `hn2`, `vn2`). Only `setup` writes them, so
+/// `View { vh: 60.0, ..View::default() }` works but must be set up.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ViewFrame {
+    /// Horizontal image vector.
     hvec: DVec3,
-    /// Computed by `setup`: vertical image vector (Radiance's `vvec`).
+    /// Vertical image vector.
     vvec: DVec3,
-    /// Computed by `setup`: squared horizontal extent (Radiance's `hn2`).
+    /// Squared horizontal extent.
     hn2: f64,
-    /// Computed by `setup`: squared vertical extent (Radiance's `vn2`).
+    /// Squared vertical extent.
     vn2: f64,
 }
 
@@ -153,10 +162,7 @@ impl Default for View {
             va: 0.0,
             vs: 0.0,
             vl: 0.0,
-            hvec: DVec3::ZERO,
-            vvec: DVec3::ZERO,
-            hn2: 0.0,
-            vn2: 0.0,
+            frame: ViewFrame::default(),
         };
         v.setup().expect("the default view is valid");
         v

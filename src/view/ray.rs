@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use super::{View, ViewError, ViewType, FTINY};
+use super::{View, ViewError, ViewFrame, ViewType, FTINY};
 use crate::raytrace::Ray;
 
 /// Normalises `v` in place; returns its former length (0 leaves it alone).
@@ -85,16 +85,18 @@ impl View {
             ViewType::Cylindrical => (1.0, vn),
             _ => (hn, vn),
         };
-        self.hvec = hvec * hs;
-        self.vvec = vvec * vs;
-        self.hn2 = hn * hn;
-        self.vn2 = vn * vn;
+        self.frame = ViewFrame {
+            hvec: hvec * hs,
+            vvec: vvec * vs,
+            hn2: hn * hn,
+            vn2: vn * vn,
+        };
         Ok(())
     }
 
     /// The view's aspect ratio, height over width (Radiance's `viewaspect`).
     pub fn aspect(&self) -> f64 {
-        (self.vn2 / self.hn2).sqrt()
+        (self.frame.vn2 / self.frame.hn2).sqrt()
     }
 
     /// The primary ray through image point `(x, y)`, both in [0, 1] across
@@ -107,10 +109,16 @@ impl View {
     /// As [`View::ray`], also giving the distance along the ray to the aft
     /// clipping plane (`f64::INFINITY` without `-va`).
     pub fn ray_clip(&self, x: f64, y: f64) -> Option<(Ray, f64)> {
-        debug_assert!(self.hn2 > 0.0, "View::setup was not called");
+        debug_assert!(self.frame.hn2 > 0.0, "View::setup was not called");
         let x = x + self.vs - 0.5;
         let y = y + self.vl - 0.5;
-        let (vd, hv, vv) = (self.vd, self.hvec, self.vvec);
+        let ViewFrame {
+            hvec: hv,
+            vvec: vv,
+            hn2,
+            vn2,
+        } = self.frame;
+        let vd = self.vd;
         let aft = if self.va > FTINY {
             self.va - self.vo
         } else {
@@ -131,7 +139,7 @@ impl View {
                 (org, dir, aft * len)
             }
             ViewType::Hemispherical => {
-                let z = 1.0 - x * x * self.hn2 - y * y * self.vn2;
+                let z = 1.0 - x * x * hn2 - y * y * vn2;
                 if z < 0.0 {
                     return None;
                 }
@@ -154,7 +162,7 @@ impl View {
                 (self.vp + self.vo * dir, dir, aft)
             }
             ViewType::Planisphere => {
-                let (x, y) = (x * self.hn2.sqrt(), y * self.vn2.sqrt());
+                let (x, y) = (x * hn2.sqrt(), y * vn2.sqrt());
                 let d = x * x + y * y;
                 let z = (1.0 - d) / (1.0 + d);
                 let dir = along(z, x * (1.0 + z), y * (1.0 + z));
