@@ -90,7 +90,7 @@ fn rgbe_conversion_matches_setcolr() {
     assert_eq!(to_rgbe([0.999, 0.0, 0.0]), [255, 0, 0, 128]);
     assert_eq!(
         from_rgbe([128, 64, 32, 129]),
-        [1.00390625, 0.50390625, 0.25390625]
+        [128.5 / 128.0, 64.5 / 128.0, 32.5 / 128.0]
     );
     assert_eq!(from_rgbe([7, 7, 7, 0]), [0.0; 3]);
     // Values beyond the exponent byte saturate instead of wrapping.
