@@ -125,3 +125,43 @@ fn the_extension_picks_the_format() {
     let err = radfarm::image::read_hdr_file(Path::new("/nonexistent/z.hdr")).unwrap_err();
     assert!(err.to_string().starts_with("/nonexistent/z.hdr: "), "{err}");
 }
+
+/// Run as a child by `dash_writes_hdr_to_stdout`: writes a picture to "-".
+#[test]
+fn stdout_child() {
+    if std::env::var_os("RADFARM_STDOUT_CHILD").is_none() {
+        return;
+    }
+    write_by_extension(
+        Path::new("-"),
+        &gradient(10, 2),
+        &["VIEW= -vtl".into()],
+        None,
+    )
+    .unwrap();
+}
+
+#[test]
+fn dash_writes_hdr_to_stdout() {
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "stdout_child",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
+        .env("RADFARM_STDOUT_CHILD", "1")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    // The test harness prints its own lines around the picture.
+    let start = out
+        .stdout
+        .windows(10)
+        .position(|w| w == b"#?RADIANCE")
+        .expect("a picture on stdout");
+    let (img, header) = radfarm::image::read_hdr(&out.stdout[start..]).unwrap();
+    assert_eq!((img.width, img.height), (10, 2));
+    assert!(header.lines.contains(&"VIEW= -vtl".to_string()));
+}

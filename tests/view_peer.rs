@@ -174,3 +174,70 @@ fn fit_resolution_matches_vwrays_d() {
         );
     }
 }
+
+#[test]
+fn rpict_headers_and_resolutions_match_ours() {
+    let Some(bin) = peer_bin() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let oct = dir.path().join("one.oct");
+    let scene = "void light l 0 0 3 1 1 1\nl sphere s 0 0 4 0 0 -100 1\n";
+    let mut oconv = Command::new(bin.join("oconv"))
+        .arg("-")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("run oconv");
+    oconv
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(scene.as_bytes())
+        .unwrap();
+    let out = oconv.wait_with_output().unwrap();
+    assert!(out.status.success(), "oconv: {out:?}");
+    std::fs::write(&oct, out.stdout).unwrap();
+    let cases = [
+        (
+            "-vta -vp 1 2 3 -vd 0.3 1 0 -vh 200 -vv 120 -vs 0.1 -vo 0.5 -va 7.25",
+            20,
+            20,
+            "1",
+        ),
+        ("-vtv -vh 60 -vv 45", 24, 24, "1"),
+        ("-vtl -vd 0 0 -2 -vu 0 1 0 -vh 3 -vv 9", 30, 30, "1"),
+        ("-vtc -vh 270 -vv 100 -vl -0.2", 40, 40, "0"),
+        ("-vth -vd 0 0 1 -vu 0 1 0 -vh 170 -vv 100", 16, 16, "2"),
+        ("-vts -vh 230.5 -vv 140", 12, 30, "0.5"),
+    ];
+    for (spec, x, y, pa) in cases {
+        let opts: Vec<&str> = spec.split_whitespace().collect();
+        let pic = dir.path().join("out.hdr");
+        let (xs, ys) = (x.to_string(), y.to_string());
+        let out = Command::new(bin.join("rpict"))
+            .env("RAYPATH", format!(".:{}", bin.join("../lib").display()))
+            .args(["-x", &xs, "-y", &ys, "-pa", pa, "-ab", "0"])
+            .args(&opts)
+            .arg(&oct)
+            .output()
+            .expect("run rpict");
+        assert!(out.status.success(), "rpict {spec}: {out:?}");
+        std::fs::write(&pic, &out.stdout).unwrap();
+        let ours = our_view(&opts);
+        let (header_image, header) =
+            radfarm::image::read_hdr(&out.stdout[..]).expect("read rpict's picture");
+        assert!(
+            header.lines.contains(&ours.header_line()),
+            "{spec}: {:?} lacks {}",
+            header.lines,
+            ours.header_line()
+        );
+        let fit = ours.fit_resolution(x, y, pa.parse().unwrap());
+        assert_eq!(
+            (header_image.width as u32, header_image.height as u32),
+            fit,
+            "{spec} -pa {pa}"
+        );
+        // The picture is a view file: its rpict and VIEW= lines give our view back.
+        assert_eq!(View::from_file(&pic).unwrap(), ours, "{spec}");
+    }
+}

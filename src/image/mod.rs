@@ -3,16 +3,15 @@
 //! radcompare for [`compare`]).
 
 pub mod compare;
-mod exr;
+mod formats;
 pub mod hdr;
-mod png;
 pub mod rgbe;
 
-use std::path::Path;
-
-pub use self::exr::write_exr;
+pub use self::formats::{
+    auto_exposure, parse_exposure, read_hdr_file, srgb8, write_by_extension, write_exr, write_png,
+    KEY_GREY,
+};
 pub use self::hdr::{read_hdr, write_hdr, HdrHeader};
-pub use self::png::{auto_exposure, parse_exposure, write_png};
 
 /// A floating-point RGB picture. Row 0 is the top row, as in a Radiance file
 /// written `-Y height +X width`; Radiance's pixel `y` (0 at the bottom) is
@@ -90,49 +89,4 @@ pub enum ImageError {
         path: String,
         error: Box<ImageError>,
     },
-}
-
-/// Writes `img` in the format named by `path`'s extension: `.hdr`, `.pic`
-/// (Radiance RGBE, with the `header` lines), `.exr` (f32 RGB) or `.png`
-/// (8-bit sRGB, with `exposure` as a multiplier or, if `None`, the
-/// automatic one of [`auto_exposure`]). A path of `-` writes `.hdr` to
-/// standard output, as rpict does. The extension is not case sensitive.
-pub fn write_by_extension(
-    path: &Path,
-    img: &Image,
-    header: &[String],
-    exposure: Option<f64>,
-) -> Result<(), ImageError> {
-    if path.as_os_str() == "-" {
-        let stdout = std::io::stdout().lock();
-        return write_hdr(std::io::BufWriter::new(stdout), img, header);
-    }
-    let shown = path.display().to_string();
-    let in_file = |error| ImageError::InFile {
-        path: shown.clone(),
-        error: Box::new(error),
-    };
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
-    let create =
-        || -> Result<_, ImageError> { Ok(std::io::BufWriter::new(std::fs::File::create(path)?)) };
-    match ext.as_str() {
-        "hdr" | "pic" => write_hdr(create().map_err(in_file)?, img, header).map_err(in_file),
-        "exr" => write_exr(path, img).map_err(in_file),
-        "png" => write_png(create().map_err(in_file)?, img, exposure).map_err(in_file),
-        _ => Err(ImageError::Extension(shown.clone())),
-    }
-}
-
-/// Reads a Radiance picture file (see [`read_hdr`]).
-pub fn read_hdr_file(path: &Path) -> Result<(Image, HdrHeader), ImageError> {
-    let in_file = |error| ImageError::InFile {
-        path: path.display().to_string(),
-        error: Box::new(error),
-    };
-    let file = std::fs::File::open(path).map_err(|e| in_file(e.into()))?;
-    read_hdr(std::io::BufReader::new(file)).map_err(in_file)
 }

@@ -112,7 +112,6 @@ fn encode_component(line: &[Rgbe], i: usize, buf: &mut Vec<u8>) {
             }
             beg += cnt;
         }
-        let beg = beg.min(len);
         for chunk in line[j..beg].chunks(128) {
             buf.push(chunk.len() as u8);
             buf.extend(chunk.iter().map(|p| p[i]));

@@ -1,6 +1,6 @@
 //! Views: the six view types of rpict and the primary ray of an image point
 //! (Radiance's src/common/image.c: `setview`, `viewray`, `normaspect`,
-//! `fprintview`; view options and view files are in [`options`]).
+//! `fprintview`; `getviewopt`, `sscanview` and `viewfile` in options.rs).
 //!
 //! A [`View`] holds rpict's view parameters under Radiance's option names.
 //! After changing any of them call [`View::setup`], which checks and
@@ -8,6 +8,7 @@
 //! [`View::fit_resolution`] use what `setup` computed.
 
 mod options;
+mod ray;
 
 use std::fmt;
 
@@ -113,7 +114,8 @@ pub struct View {
     /// `-vu`: view up (unit after [`View::setup`]).
     pub vu: DVec3,
     /// View (focus) distance: the length of the `-vd` vector, found by
-    /// [`View::setup`] (Radiance's `vdist`).
+    /// [`View::setup`] (Radiance's `vdist`). Set it to 1 when assigning a
+    /// new `vd`, as the `-vd` option does.
     pub vdist: f64,
     /// `-vh`: horizontal size, degrees (world units for `-vtl`).
     pub vh: f64,
@@ -168,8 +170,6 @@ impl Default for View {
         v
     }
 }
-
-mod ray;
 
 /// Formats `v` as C's `%.6g`, which Radiance uses to print views.
 pub(crate) fn fmt_g6(v: f64) -> String {
