@@ -121,6 +121,8 @@ fn header_is_radiance_style() {
     assert_eq!(header.format.as_deref(), Some("32-bit_rle_rgbe"));
     assert_eq!(header.exposure, 2.0);
     assert_eq!(header.lines[1..], ["VIEW= -vtv -vh 30", "EXPOSURE=2"]);
+    let empty = write_hdr(Vec::new(), &Image::new(0, 3), &[]).unwrap_err();
+    assert_eq!(empty.to_string(), "bad resolution line \"-Y 3 +X 0\"");
     for bad in ["", "two\nlines", "FORMAT=32-bit_rle_xyze"] {
         let err = write_hdr(Vec::new(), &img, &[bad.to_string()]).unwrap_err();
         assert_eq!(err.to_string(), format!("bad header line \"{bad}\""));

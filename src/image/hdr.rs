@@ -31,8 +31,20 @@ pub struct HdrHeader {
 
 /// Writes `img` as a Radiance picture. `header` lines go between
 /// `SOFTWARE=` and `FORMAT=`; a line that is empty, holds a newline or is
-/// itself a `FORMAT=` line is refused, since it would break the header.
+/// itself a `FORMAT=` line is refused, since it would break the header; so
+/// is an empty picture, which the resolution line cannot express.
 pub fn write_hdr<W: Write>(mut w: W, img: &Image, header: &[String]) -> Result<(), ImageError> {
+    assert_eq!(
+        img.pixels.len(),
+        img.width * img.height,
+        "Image pixels do not match its size"
+    );
+    if img.width == 0 || img.height == 0 {
+        return Err(ImageError::Resolution(format!(
+            "-Y {} +X {}",
+            img.height, img.width
+        )));
+    }
     if let Some(bad) = header
         .iter()
         .find(|l| l.trim().is_empty() || l.contains('\n') || l.starts_with("FORMAT="))
@@ -53,7 +65,7 @@ pub fn write_hdr<W: Write>(mut w: W, img: &Image, header: &[String]) -> Result<(
     ));
     w.write_all(text.as_bytes())?;
     let (mut line, mut buf) = (Vec::with_capacity(img.width), Vec::new());
-    for row in img.pixels.chunks(img.width.max(1)).take(img.height) {
+    for row in img.pixels.chunks(img.width) {
         line.clear();
         line.extend(row.iter().map(|&c| to_rgbe(c)));
         write_scanline(&mut w, &line, &mut buf)?;
