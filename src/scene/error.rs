@@ -35,4 +35,118 @@ pub enum SceneErrorKind {
         name: String,
         reason: String,
     },
+    /// A type word that is no Radiance primitive type.
+    #[error("unknown type \"{ptype}\"{}", for_name(name))]
+    UnknownType { ptype: String, name: Option<String> },
+    /// A Radiance type radfarm does not render.
+    #[error(
+        "unsupported type \"{ptype}\" for \"{name}\" \
+         (--skip-unsupported leaves such primitives out)"
+    )]
+    Unsupported { ptype: String, name: String },
+    /// A modifier name with no earlier definition.
+    #[error("undefined modifier \"{modifier}\" for {ptype} \"{name}\"")]
+    UndefinedModifier {
+        modifier: String,
+        ptype: String,
+        name: String,
+    },
+    /// `inherit` used anywhere but as the modifier of an `alias`.
+    #[error("modifier \"inherit\" is only allowed for alias, not for {ptype} \"{name}\"")]
+    MisplacedInherit { ptype: String, name: String },
+    /// The number of string, integer or real arguments is wrong for the type.
+    #[error("wrong number of {what} for {ptype} \"{name}\": found {found}, expected {expected}")]
+    WrongCount {
+        what: &'static str,
+        ptype: String,
+        name: String,
+        found: usize,
+        expected: String,
+    },
+    /// An argument count that is not a non-negative integer.
+    #[error("bad {what} count \"{word}\" for {ptype} \"{name}\"")]
+    BadCount {
+        what: &'static str,
+        word: String,
+        ptype: String,
+        name: String,
+    },
+    /// A word where a number belongs.
+    #[error("expected {expected} but found \"{word}\" in {ptype} \"{name}\"")]
+    NotANumber {
+        expected: &'static str,
+        word: String,
+        ptype: String,
+        name: String,
+    },
+    /// `inf`, `nan`, or a number too large for a double.
+    #[error("non-finite number \"{word}\" in {ptype} \"{name}\"")]
+    NonFinite {
+        word: String,
+        ptype: String,
+        name: String,
+    },
+    /// The file ended inside a primitive.
+    #[error("unexpected end of file: expected {expected}{}", in_prim(prim))]
+    UnexpectedEof {
+        expected: String,
+        prim: Option<(String, String)>,
+    },
+    /// A scene file (given or named by an inline command) that does not exist.
+    #[error("cannot open scene file \"{path}\": no such file")]
+    FileNotFound { path: String },
+    /// A scene file that exists but cannot be read.
+    #[error("cannot read scene file \"{path}\": {reason}")]
+    FileUnreadable { path: String, reason: String },
+    /// An inline command whose program is not installed (shell status 127).
+    #[error("program \"{program}\" not found for inline command \"!{command}\"")]
+    MissingProgram { program: String, command: String },
+    /// An inline command that ran and failed.
+    #[error(
+        "inline command \"!{command}\" failed with {status}{}",
+        first_line(stderr)
+    )]
+    CommandFailed {
+        command: String,
+        status: String,
+        stderr: String,
+    },
+    /// Bad arguments to an in-process `xform` or `genbox`.
+    #[error("{program}: {reason}")]
+    CommandUsage {
+        program: &'static str,
+        reason: String,
+    },
+    /// Shell commands are refused in this context (sandboxed parsing).
+    #[error(
+        "inline command \"!{command}\" is not allowed here (only xform and genbox run in-process)"
+    )]
+    CommandRefused { command: String },
+    /// Inline commands nested too deep, e.g. a file that xforms itself.
+    #[error("inline commands nested more than {limit} deep (does a file include itself?)")]
+    TooDeep { limit: usize },
+    /// More primitives than the load allows (guards against runaway arrays).
+    #[error("scene has more than {limit} primitives")]
+    TooMany { limit: usize },
+}
+
+fn for_name(name: &Option<String>) -> String {
+    match name {
+        Some(n) => format!(" for \"{n}\""),
+        None => String::new(),
+    }
+}
+
+fn in_prim(prim: &Option<(String, String)>) -> String {
+    match prim {
+        Some((t, n)) => format!(" in {t} \"{n}\""),
+        None => String::new(),
+    }
+}
+
+fn first_line(stderr: &str) -> String {
+    match stderr.lines().map(str::trim).find(|l| !l.is_empty()) {
+        Some(l) => format!(": {l}"),
+        None => String::new(),
+    }
 }

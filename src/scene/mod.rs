@@ -3,13 +3,102 @@
 //! A scene is a list of primitives, each `modifier type identifier` followed
 //! by counted string, integer and real arguments. Modifiers are resolved to
 //! the most recent earlier definition of that name, as Radiance does.
+//!
+//! Files: `lexer` (words with spans), `parser` (primitives and their
+//! argument lists), `command` (inline `!` commands), `xform` and `genbox`
+//! (those two commands in-process), `resolve` (modifiers, alias, skipping
+//! unsupported types), `check` (degenerate geometry), `types` (Radiance's
+//! type list), `write` (scene text back out).
 
+mod check;
+mod command;
 mod error;
+mod genbox;
+mod lexer;
+mod parser;
+mod resolve;
+pub mod types;
+mod write;
+mod xform;
 
+pub use check::check_geometry;
 pub use error::{SceneError, SceneErrorKind};
+pub use parser::CommandPolicy;
+pub use types::{is_material, is_supported, is_surface};
+pub use write::write_rad;
 
+use parser::Reader;
+use resolve::Resolver;
 use std::fmt;
+use std::path::Path;
 use std::sync::Arc;
+
+/// How to load a scene.
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    /// Leave out primitives of types radfarm does not render (one warning
+    /// per type) instead of failing.
+    pub skip_unsupported: bool,
+}
+
+/// A loaded scene and the warnings loading it gave.
+#[derive(Clone, Debug, Default)]
+pub struct Loaded {
+    pub scene: SceneDescription,
+    pub warnings: Vec<String>,
+}
+
+/// At most this many primitives per load (counting xform array copies).
+pub const MAX_PRIMITIVES: usize = 50_000_000;
+
+/// At most this many with [`CommandPolicy::InProcessOnly`] (untrusted text).
+pub const MAX_PRIMITIVES_SANDBOXED: usize = 1_000_000;
+
+/// Read scene files in the order given, as `rpict scene1.rad scene2.rad`
+/// does: a modifier must be defined, in this file or an earlier one, before
+/// it is used. Inline commands run in the directory of their file.
+pub fn load_files(paths: &[impl AsRef<Path>], opts: &LoadOptions) -> Result<Loaded, SceneError> {
+    let mut reader = Reader::new(CommandPolicy::All, MAX_PRIMITIVES);
+    let mut resolver = Resolver::new(opts.skip_unsupported);
+    for path in paths {
+        let path = path.as_ref();
+        let at = Span {
+            file: Arc::from(path.to_string_lossy().as_ref()),
+            line: 1,
+            col: 1,
+        };
+        reader.read_file(path, &at, 0, &mut |p| resolver.add(p))?;
+    }
+    let (scene, warnings) = resolver.finish();
+    Ok(Loaded { scene, warnings })
+}
+
+/// Read scene text named `file` in spans; inline commands run in `file`'s
+/// directory and may run any program.
+pub fn parse_str(text: &str, file: &str, opts: &LoadOptions) -> Result<Loaded, SceneError> {
+    parse_str_with(text, file, opts, CommandPolicy::All)
+}
+
+/// [`parse_str`] with a choice of which inline commands may run:
+/// [`CommandPolicy::InProcessOnly`] runs no program (for text from
+/// elsewhere, and for fuzzing) and allows fewer primitives.
+pub fn parse_str_with(
+    text: &str,
+    file: &str,
+    opts: &LoadOptions,
+    policy: CommandPolicy,
+) -> Result<Loaded, SceneError> {
+    let limit = match policy {
+        CommandPolicy::All => MAX_PRIMITIVES,
+        CommandPolicy::InProcessOnly => MAX_PRIMITIVES_SANDBOXED,
+    };
+    let mut reader = Reader::new(policy, limit);
+    let mut resolver = Resolver::new(opts.skip_unsupported);
+    let dir = Path::new(file).parent().unwrap_or(Path::new(""));
+    reader.read_text(text, Arc::from(file), dir, 0, &mut |p| resolver.add(p))?;
+    let (scene, warnings) = resolver.finish();
+    Ok(Loaded { scene, warnings })
+}
 
 /// Where something was read: file, 1-based line and column.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -45,8 +134,12 @@ pub struct Primitive {
     pub span: Span,
 }
 
-/// The primitives of all scene files, in the order read.
+/// The primitives of all scene files, in the order read (inline commands
+/// expanded, aliases replaced by copies, modifiers resolved).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneDescription {
     pub primitives: Vec<Primitive>,
 }
+
+#[cfg(test)]
+mod tests;
