@@ -5,7 +5,7 @@
 //! the most recent earlier definition of that name, as Radiance does.
 //!
 //! Files: `lexer` (words with spans), `parser` (primitives and their
-//! argument lists), `command` (inline `!` commands), `xform` and `genbox`
+//! argument lists), `command` (inline `!` commands), `xf` (transform matrices), `xform` and `genbox`
 //! (those two commands in-process), `resolve` (modifiers, alias, skipping
 //! unsupported types), `check` (degenerate geometry), `types` (Radiance's
 //! type list), `write` (scene text back out).
@@ -19,6 +19,7 @@ mod parser;
 mod resolve;
 pub mod types;
 mod write;
+mod xf;
 mod xform;
 
 pub use check::check_geometry;
