@@ -7,7 +7,9 @@
 //! genbox still run in-process); bytes without `!` go through `parse_str`.
 
 use proptest::prelude::*;
-use radfarm::scene::{parse_str, parse_str_with, write_rad, CommandPolicy, LoadOptions};
+use radfarm::scene::{
+    parse_str, parse_str_with, write_rad, CommandPolicy, LoadOptions, SceneDescription,
+};
 use std::path::PathBuf;
 
 const BUILT_IN: &str = "# a small scene\n\
@@ -52,11 +54,29 @@ fn sandboxed(text: &str, file: &str, skip: bool) {
         skip_unsupported: skip,
     };
     if let Ok(loaded) = parse_str_with(text, file, &opts, CommandPolicy::InProcessOnly) {
-        // Whatever loads must also write and read back.
+        // Whatever loads must also write and read back the same.
         let again = write_rad(&loaded.scene);
-        let back = parse_str_with(&again, "w.rad", &opts, CommandPolicy::InProcessOnly);
-        assert!(back.is_ok(), "written scene does not read back: {back:?}");
+        let back = match parse_str_with(&again, "w.rad", &opts, CommandPolicy::Refuse) {
+            Ok(back) => back.scene,
+            Err(e) => panic!("written scene does not read back: {e}\n{again}"),
+        };
+        assert_eq!(summary(&loaded.scene), summary(&back));
     }
+}
+
+/// Each primitive without its span, with its modifier's name.
+fn summary(s: &SceneDescription) -> Vec<String> {
+    let name = |m: Option<usize>| m.map_or("void", |m| s.primitives[m].name.as_str());
+    s.primitives
+        .iter()
+        .map(|p| {
+            let m = name(p.modifier);
+            format!(
+                "{m} {} {} {:?} {:?} {:?}",
+                p.ptype, p.name, p.sargs, p.iargs, p.rargs
+            )
+        })
+        .collect()
 }
 
 const WORDS: &[&str] = &[

@@ -20,6 +20,14 @@ pub fn run(
     dir: &Path,
     depth: usize,
 ) -> Result<Vec<RawPrim>, SceneError> {
+    if reader.policy == CommandPolicy::Refuse {
+        return Err(SceneError::new(
+            span.clone(),
+            K::CommandRefused {
+                command: cmd.to_string(),
+            },
+        ));
+    }
     if depth >= MAX_DEPTH {
         return Err(SceneError::new(
             span.clone(),

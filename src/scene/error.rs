@@ -117,10 +117,8 @@ pub enum SceneErrorKind {
         program: &'static str,
         reason: String,
     },
-    /// Shell commands are refused in this context (sandboxed parsing).
-    #[error(
-        "inline command \"!{command}\" is not allowed here (only xform and genbox run in-process)"
-    )]
+    /// A command refused by the [`super::CommandPolicy`] of this load.
+    #[error("inline command \"!{command}\" is not allowed here")]
     CommandRefused { command: String },
     /// Inline commands nested too deep, e.g. a file that xforms itself.
     #[error("inline commands nested more than {limit} deep (does a file include itself?)")]

@@ -81,8 +81,9 @@ pub fn parse_str(text: &str, file: &str, opts: &LoadOptions) -> Result<Loaded, S
 }
 
 /// [`parse_str`] with a choice of which inline commands may run:
-/// [`CommandPolicy::InProcessOnly`] runs no program (for text from
-/// elsewhere, and for fuzzing) and allows fewer primitives.
+/// [`CommandPolicy::InProcessOnly`] runs no program (for fuzzing) and
+/// allows fewer primitives; [`CommandPolicy::Refuse`] runs nothing at all
+/// (for a worker reading the expanded scene [`write_rad`] made).
 pub fn parse_str_with(
     text: &str,
     file: &str,
@@ -90,7 +91,7 @@ pub fn parse_str_with(
     policy: CommandPolicy,
 ) -> Result<Loaded, SceneError> {
     let limit = match policy {
-        CommandPolicy::All => MAX_PRIMITIVES,
+        CommandPolicy::All | CommandPolicy::Refuse => MAX_PRIMITIVES,
         CommandPolicy::InProcessOnly => MAX_PRIMITIVES_SANDBOXED,
     };
     let mut reader = Reader::new(policy, limit);

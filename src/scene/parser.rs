@@ -35,6 +35,8 @@ pub enum CommandPolicy {
     All,
     /// Only the in-process `xform` and `genbox`; others are an error.
     InProcessOnly,
+    /// No inline command at all (a worker reading a shipped, expanded scene).
+    Refuse,
 }
 
 /// How deep inline commands and the files they read may nest.

@@ -156,7 +156,24 @@ fn shell_commands_are_read_in_the_files_directory() {
     assert_eq!(names(&l.scene), ["red", "ball"]);
     assert_eq!(l.scene.primitives[1].span.to_string(), "!cat ball.txt:2:1");
     let e = parse_str_with("!cat x\n", "t.rad", &opts(), CommandPolicy::InProcessOnly);
-    assert!(e.unwrap_err().to_string().contains("not allowed here"));
+    assert_eq!(
+        e.unwrap_err().to_string(),
+        "t.rad:1:1: inline command \"!cat x\" is not allowed here"
+    );
+    let text = "void plastic m 0 0 5 1 1 1 0 0\n!genbox m b 1 1 1\n";
+    let e = parse_str_with(text, "t.rad", &opts(), CommandPolicy::Refuse);
+    assert_eq!(
+        e.unwrap_err().to_string(),
+        "t.rad:2:1: inline command \"!genbox m b 1 1 1\" is not allowed here"
+    );
+    assert_eq!(
+        parse_str_with(text, "t.rad", &opts(), CommandPolicy::InProcessOnly)
+            .unwrap()
+            .scene
+            .primitives
+            .len(),
+        7
+    );
 }
 
 #[test]
