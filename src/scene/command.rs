@@ -161,7 +161,11 @@ fn shell(
         .map_err(|e| failed("an error starting sh".to_string(), e.to_string()))?;
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     match out.status.code() {
-        Some(0) => {}
+        Some(0) => {
+            if let Some(line) = stderr.lines().map(str::trim).find(|l| !l.is_empty()) {
+                reader.warnings.push(format!("{span}: !{cmd}: {line}"));
+            }
+        }
         Some(127) => {
             let program = stage.split_whitespace().next().unwrap_or("").to_string();
             return Err(SceneError::new(

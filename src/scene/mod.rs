@@ -58,6 +58,8 @@ pub const MAX_PRIMITIVES_SANDBOXED: usize = 1_000_000;
 /// Read scene files in the order given, as `rpict scene1.rad scene2.rad`
 /// does: a modifier must be defined, in this file or an earlier one, before
 /// it is used. Inline commands run in the directory of their file.
+/// `warnings` holds one line per skipped type and the first stderr line of
+/// each inline command that succeeded but wrote one.
 pub fn load_files(paths: &[impl AsRef<Path>], opts: &LoadOptions) -> Result<Loaded, SceneError> {
     let mut reader = Reader::new(CommandPolicy::All, MAX_PRIMITIVES);
     let mut resolver = Resolver::new(opts.skip_unsupported);
@@ -70,8 +72,15 @@ pub fn load_files(paths: &[impl AsRef<Path>], opts: &LoadOptions) -> Result<Load
         };
         reader.read_file(path, &at, 0, &mut |p| resolver.add(p))?;
     }
-    let (scene, warnings) = resolver.finish();
-    Ok(Loaded { scene, warnings })
+    Ok(finish(reader, resolver))
+}
+
+/// The loaded scene; warnings from commands come before skip counts.
+fn finish(reader: Reader, resolver: Resolver) -> Loaded {
+    let (scene, skipped) = resolver.finish();
+    let mut warnings = reader.warnings;
+    warnings.extend(skipped);
+    Loaded { scene, warnings }
 }
 
 /// Read scene text named `file` in spans; inline commands run in `file`'s
@@ -98,8 +107,7 @@ pub fn parse_str_with(
     let mut resolver = Resolver::new(opts.skip_unsupported);
     let dir = Path::new(file).parent().unwrap_or(Path::new(""));
     reader.read_text(text, Arc::from(file), dir, 0, &mut |p| resolver.add(p))?;
-    let (scene, warnings) = resolver.finish();
-    Ok(Loaded { scene, warnings })
+    Ok(finish(reader, resolver))
 }
 
 /// Where something was read: file, 1-based line and column.

@@ -45,6 +45,8 @@ pub const MAX_DEPTH: usize = 32;
 /// The state of one load: the command policy and the primitive budget.
 pub struct Reader {
     pub policy: CommandPolicy,
+    /// What successful inline commands wrote to stderr, one line each.
+    pub warnings: Vec<String>,
     limit: usize,
     made: usize,
 }
@@ -55,6 +57,7 @@ impl Reader {
     pub fn new(policy: CommandPolicy, limit: usize) -> Self {
         Reader {
             policy,
+            warnings: Vec::new(),
             limit,
             made: 0,
         }

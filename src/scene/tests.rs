@@ -155,6 +155,16 @@ fn shell_commands_are_read_in_the_files_directory() {
     let l = load_files(&[&main], &opts()).unwrap();
     assert_eq!(names(&l.scene), ["red", "ball"]);
     assert_eq!(l.scene.primitives[1].span.to_string(), "!cat ball.txt:2:1");
+    assert!(l.warnings.is_empty());
+    std::fs::write(&main, "!cat ball.txt; echo careful >&2\n").unwrap();
+    let l = load_files(&[&main], &opts()).unwrap();
+    assert_eq!(
+        l.warnings,
+        [format!(
+            "{}:1:1: !cat ball.txt; echo careful >&2: careful",
+            main.display()
+        )]
+    );
     let e = parse_str_with("!cat x\n", "t.rad", &opts(), CommandPolicy::InProcessOnly);
     assert_eq!(
         e.unwrap_err().to_string(),
