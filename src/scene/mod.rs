@@ -5,10 +5,11 @@
 //! the most recent earlier definition of that name, as Radiance does.
 //!
 //! Files: `lexer` (words with spans), `parser` (primitives and their
-//! argument lists), `command` (inline `!` commands), `xf` (transform matrices), `xform` and `genbox`
-//! (those two commands in-process), `resolve` (modifiers, alias, skipping
-//! unsupported types), `check` (degenerate geometry), `types` (Radiance's
-//! type list), `write` (scene text back out).
+//! argument lists), `command` (inline `!` commands), `xf` (transform
+//! matrices), `xform` and `genbox` (those two commands in-process),
+//! `resolve` (modifiers, alias, skipping unsupported types), `check`
+//! (degenerate geometry), `types` (Radiance's type list), `write` (scene
+//! text back out).
 
 mod check;
 mod command;
