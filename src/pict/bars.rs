@@ -109,7 +109,26 @@ pub fn render_bars(
     src: &impl PixelSource,
     memo: &mut Memo,
 ) -> BarsOutput {
-    run_bars(&Picture::whole(params), bars, above, src, memo)
+    run_bars(&Picture::whole(params), bars, above, None, src, memo)
+}
+
+/// Render scanbars `bars` (not the top one) speculatively from a chosen
+/// guess of the density vector the missing line above leaves, for a
+/// caller with a better guess than [`render_bars`]'s (none forced), such
+/// as the same line of the previous frame. `assumed_density` must have the
+/// length of [`BaseLine::density`] (`width/hstep + 2`, or 0 at `-ps 1`).
+pub fn speculate_bars(
+    params: &PictParams,
+    bars: Range<usize>,
+    assumed_density: Vec<u8>,
+    src: &impl PixelSource,
+    memo: &mut Memo,
+) -> BarsOutput {
+    assert!(bars.start > 0, "the top bar needs no speculation");
+    let want = initial_density(params.width, params.hstep()).len();
+    assert_eq!(assumed_density.len(), want, "length of the assumed density");
+    let pic = Picture::whole(params);
+    run_bars(&pic, bars, None, Some(assumed_density), src, memo)
 }
 
 /// A reconciled speculative piece and what speculating cost.
@@ -159,6 +178,7 @@ pub(super) fn run_bars(
     pic: &Picture,
     bars: Range<usize>,
     above: Option<&BaseLine>,
+    assume: Option<Vec<u8>>,
     src: &impl PixelSource,
     memo: &mut Memo,
 ) -> BarsOutput {
@@ -201,7 +221,7 @@ pub(super) fn run_bars(
         }
         None => {
             let s = Speculation {
-                assumed_density: assumed_density(pic.width, pic.hstep),
+                assumed_density: assume.unwrap_or_else(|| assumed_density(pic.width, pic.hstep)),
                 parity: line_is_odd(bars.start),
             };
             let start = (None, s.assumed_density.clone(), s.parity);

@@ -26,7 +26,7 @@ mod window;
 #[cfg(test)]
 mod tests;
 
-pub use bars::{reconcile, render_bars, BarsOutput, Reconciled, Speculation};
+pub use bars::{reconcile, render_bars, speculate_bars, BarsOutput, Reconciled, Speculation};
 pub use sample::{bigdiff, Memo};
 pub use scanline::BaseLine;
 pub use window::{render_image, render_window, PictStats, Rect, WindowOutput};

@@ -85,7 +85,7 @@ pub fn render_window(
     let (pixels, samples) = if nbars == 0 {
         (Vec::new(), Vec::new())
     } else {
-        let out = run_bars(&pic, 0..nbars, None, src, memo);
+        let out = run_bars(&pic, 0..nbars, None, None, src, memo);
         (out.pixels, out.samples)
     };
     WindowOutput {
