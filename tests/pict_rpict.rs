@@ -154,9 +154,9 @@ fn sampling_matches_rpict() {
         let (pic, err) = run(&bin, "rpict", &args, None);
         let count: u64 = err
             .lines()
+            .rev()
             .filter(|l| l.contains(" rays,"))
-            .filter_map(|l| l.split(" rays,").next()?.rsplit(' ').next()?.parse().ok())
-            .last()
+            .find_map(|l| l.split(" rays,").next()?.rsplit(' ').next()?.parse().ok())
             .unwrap_or_else(|| panic!("no ray count in {err}"));
         let (theirs, _) = run(&bin, "pvalue", &["-h", "-H", "-d"], Some(&pic));
         let theirs = triples(&theirs);

@@ -17,6 +17,24 @@
 //! [`Memo`], so a pixel is never traced twice by one memo.
 //!
 //! Coordinates are rpict's: `x` from the left, `y` from the bottom.
+//!
+//! # Where this differs from rpict.c
+//!
+//! The traced pixels and interpolated values are rpict's (tests/pict_rpict.rs
+//! checks ray counts and pixels against rpict itself), except:
+//! - When a zig-zag start falls on pixel 0 (every second base line at
+//!   `-ps 1`, or a one-pixel-wide image) rpict traces pixel 0 again; the
+//!   memo does not (with keyed jitter the value is the same).
+//! - On some even lines rpict reads one entry past its density array (an
+//!   undefined byte); the missing entry counts as 0 here, leaving the budget
+//!   to the one overlapping segment of the line above.
+//! - rpict's line counter (the zig-zag parity) is a static that runs on
+//!   across the frames of one rpict process; here every image and every
+//!   window starts with the same parity as rpict's first line.
+//! - Colours are f64 (rpict's are f32); there is no depth criterion, as in
+//!   rpict without `-z`; no recovery of a killed render (`-r`, `-ro`).
+//! - Windows and speculation are not rpict's; they are what a distributed
+//!   render needs (DESIGN.md section 3).
 
 mod bars;
 mod sample;
