@@ -5,9 +5,10 @@
 
 use proptest::prelude::*;
 use radfarm::color::Color;
+use radfarm::image::Image;
 use radfarm::pict::{
-    reconcile, render_bars, scanbars, speculate_bars, BarsOutput, BaseLine, Memo, PictParams,
-    PixelSource, SourceRegion,
+    reconcile, render_bars, render_image, scanbars, speculate_bars, BarsOutput, BaseLine, Memo,
+    PictParams, PixelSource, SourceRegion,
 };
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -212,6 +213,12 @@ fn check_partition(p: &PictParams, seed: u64, own_guesses: bool) -> Outcome {
         "rays beyond the waste"
     );
     assert_eq!(out.outputs.last().unwrap().bottom, seq.bottom);
+    // The pieces pasted into a picture make the sequential image.
+    let mut image = Image::new(p.width as usize, p.height as usize);
+    for o in &out.outputs {
+        o.paste(&mut image);
+    }
+    assert!(image == render_image(p, &src).0, "assembled image");
     out
 }
 

@@ -53,6 +53,12 @@ impl BarsOutput {
         (self.pixels.len() / self.width.max(1) as usize) as u32
     }
 
+    /// Copy the pixels into `image` (row 0 at the top), writing values that
+    /// are not finite as black; returns how many were not finite.
+    pub fn paste(&self, image: &mut crate::image::Image) -> u64 {
+        super::window::paste_rows(image, 0, self.y_top, self.width, &self.pixels)
+    }
+
     /// The pixel at picture (x, y), if the output holds row y.
     pub fn get(&self, x: u32, y: u32) -> Option<Color> {
         let row = self.y_top.checked_sub(y)?;
@@ -153,6 +159,10 @@ pub fn reconcile(
     src: &impl PixelSource,
     memo: &mut Memo,
 ) -> Reconciled {
+    assert!(
+        speculative.speculation.is_some(),
+        "reconcile of a piece that did not speculate"
+    );
     let before = memo.traced();
     let output = render_bars(params, speculative.bars.clone(), Some(above), src, memo);
     let used: HashSet<&(u32, u32)> = output.samples.iter().collect();

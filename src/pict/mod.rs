@@ -122,12 +122,9 @@ pub struct PictParams {
 }
 
 impl PictParams {
-    /// `-ps` clamped as rpict clamps it (below 1 becomes 1, above
-    /// [`MAXDIV`] becomes [`MAXDIV`] with a warning).
+    /// `-ps` clamped as rpict clamps it: below 1 becomes 1, above
+    /// [`MAXDIV`] becomes [`MAXDIV`] ([`scanbars`] warns of that).
     pub fn psample(&self) -> u32 {
-        if self.ps > MAXDIV {
-            tracing::warn!("pixel sampling reduced from {} to {}", self.ps, MAXDIV);
-        }
         self.ps.clamp(1, MAXDIV)
     }
 
@@ -177,6 +174,9 @@ impl BarSpan {
 /// A one-row image has one bar of height 0 that holds only its top line; an
 /// empty image has none.
 pub fn scanbars(params: &PictParams) -> Vec<BarSpan> {
+    if params.ps > MAXDIV {
+        tracing::warn!("pixel sampling reduced from {} to {}", params.ps, MAXDIV);
+    }
     if params.width == 0 {
         return Vec::new();
     }

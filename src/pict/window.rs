@@ -44,17 +44,32 @@ impl WindowOutput {
             width,
             height,
         } = self.window;
-        let mut bad = 0;
-        for r in 0..height {
-            let row = image.height - 1 - (y0 + height - 1 - r) as usize;
-            for c in 0..width {
-                let v = self.pixels[(r * width + c) as usize];
-                bad += u64::from(!v.is_finite());
-                image.set((x0 + c) as usize, row, to_rgb(v));
-            }
+        if height == 0 {
+            return 0;
         }
-        bad
+        paste_rows(image, x0, y0 + height - 1, width, &self.pixels)
     }
+}
+
+/// Copy row-major `pixels`, `width` wide, whose first row is rpict row
+/// `y_top`, into `image` at column `x0`; non-finite values become black and
+/// are counted.
+pub(super) fn paste_rows(
+    image: &mut Image,
+    x0: u32,
+    y_top: u32,
+    width: u32,
+    pixels: &[Color],
+) -> u64 {
+    let mut bad = 0;
+    for (r, row) in pixels.chunks(width.max(1) as usize).enumerate() {
+        let irow = image.height - 1 - (y_top as usize - r);
+        for (c, v) in row.iter().enumerate() {
+            bad += u64::from(!v.is_finite());
+            image.set(x0 as usize + c, irow, to_rgb(*v));
+        }
+    }
+    bad
 }
 
 /// Render `window` as its own small rpict image: its scanbars, base-line
@@ -111,24 +126,12 @@ pub struct PictStats {
 /// run handed the line the one before left, exactly as rpict renders.
 pub fn render_image(params: &PictParams, src: &impl PixelSource) -> (Image, PictStats) {
     let mut memo = Memo::new();
-    let mut out = WindowOutput {
-        window: Rect {
-            x0: 0,
-            y0: 0,
-            width: params.width,
-            height: params.height,
-        },
-        pixels: Vec::new(),
-        samples: Vec::new(),
-        traced: 0,
-    };
-    let nbars = scanbars(params).len();
-    if nbars > 0 {
-        let bars = render_bars(params, 0..nbars, None, src, &mut memo);
-        out.pixels = bars.pixels;
-    }
     let mut image = Image::new(params.width as usize, params.height as usize);
-    let nonfinite = if nbars > 0 { out.paste(&mut image) } else { 0 };
+    let nbars = scanbars(params).len();
+    let mut nonfinite = 0;
+    if nbars > 0 {
+        nonfinite = render_bars(params, 0..nbars, None, src, &mut memo).paste(&mut image);
+    }
     let stats = PictStats {
         traced: memo.traced(),
         pixels: u64::from(params.width) * u64::from(params.height),
