@@ -178,9 +178,15 @@ pub fn reconcile(
     }
 }
 
-/// The top base line a run starts from, if it has one.
-struct Top {
-    colors: Vec<Color>,
+/// The state a run of bars starts from.
+struct Start {
+    /// The top line's colours; `None` when speculating without it.
+    top: Option<Vec<Color>>,
+    /// The density vector the top line left (or an assumed one).
+    density: Vec<u8>,
+    /// The top line's parity.
+    parity: bool,
+    speculation: Option<Speculation>,
 }
 
 /// [`render_bars`] on any picture: the one implementation of rpict's rule.
@@ -209,89 +215,123 @@ pub(super) fn run_bars(
     };
     let first = spans[bars.start];
     let mut pixels = Vec::new();
-    let mut speculation = None;
-    let (mut top, mut density, mut parity) = match above {
-        _ if bars.start == 0 => {
-            assert!(above.is_none(), "the top bar has no line above it");
-            let mut density = initial_density(pic.width, pic.hstep);
-            let mut line = vec![Color::ZERO; w];
-            fill_scanline(&mut line, first.top, &mut density, true, pic.hstep, &mut tr);
-            pixels.extend_from_slice(&line);
-            (Some(Top { colors: line }), density, true)
-        }
-        Some(line) => {
-            assert_eq!(line.y, first.top, "the line above bar {}", bars.start);
-            assert_eq!(line.colors.len(), w, "width of the line above");
-            let parity = line_is_odd(bars.start);
-            assert_eq!(line.parity, parity, "parity of the line above");
-            let top = Top {
-                colors: line.colors.clone(),
-            };
-            (Some(top), line.density.clone(), parity)
-        }
-        None => {
-            let s = Speculation {
-                assumed_density: assume.unwrap_or_else(|| assumed_density(pic.width, pic.hstep)),
-                parity: line_is_odd(bars.start),
-            };
-            let start = (None, s.assumed_density.clone(), s.parity);
-            speculation = Some(s);
-            start
-        }
-    };
-    let mut bottom_line = top.as_ref().map(|t| t.colors.clone()).unwrap_or_default();
-    for span in &spans[bars.clone()] {
-        let ysize = span.ysize() as usize;
-        if ysize == 0 {
-            continue; // a one-row image: its top line is all there is
-        }
-        parity = !parity;
-        let mut rows = vec![Color::ZERO; (ysize + 1) * w];
-        fill_scanline(
-            &mut rows[..w],
-            span.bottom,
-            &mut density,
-            parity,
-            pic.hstep,
-            &mut tr,
-        );
-        let drawn = match &top {
-            Some(t) => {
-                rows[ysize * w..].copy_from_slice(&t.colors);
-                fill_scanbar(&mut rows, w, span.bottom, &mut tr);
-                ysize
-            }
-            None => 1, // speculative first bar: only its bottom line is known
-        };
-        let mut region = SourceRegion {
-            x0: pic.x0,
-            y0: pic.y0 + span.bottom,
-            width: pic.width,
-            pixels: &mut rows[..drawn * w],
-        };
-        src.draw_sources(&mut region);
-        for j in (0..ysize).rev() {
-            pixels.extend_from_slice(&rows[j * w..(j + 1) * w]);
-        }
-        bottom_line = rows[..w].to_vec();
-        top = Some(Top {
-            colors: bottom_line.clone(),
-        });
+    let Start {
+        mut top,
+        mut density,
+        mut parity,
+        speculation,
+    } = start(pic, &first, above, assume, &mut tr);
+    if first.index == 0 {
+        pixels.extend_from_slice(top.as_deref().unwrap_or_default());
     }
-    let last = spans[bars.end - 1];
-    let y_top = *first.rows().end();
+    for span in spans[bars.clone()].iter().filter(|s| s.ysize() > 0) {
+        // (A one-row image has a bar of height 0: its top line is all.)
+        parity = !parity;
+        let rows = fill_bar(pic, span, top.as_deref(), &mut density, parity, &mut tr);
+        for row in rows.chunks(w).skip(1).rev() {
+            pixels.extend_from_slice(row);
+        }
+        pixels.extend_from_slice(&rows[..w]);
+        top = Some(rows[..w].to_vec());
+    }
     BarsOutput {
-        bars,
-        y_top,
+        y_top: *first.rows().end(),
         width: pic.width,
         pixels,
         bottom: BaseLine {
-            y: last.bottom,
-            colors: bottom_line,
+            y: spans[bars.end - 1].bottom,
+            colors: top.unwrap_or_default(),
             density,
             parity,
         },
         samples: tr.samples,
         speculation,
+        bars,
     }
+}
+
+/// The state before the first bar: the image's top line traced afresh
+/// (bar 0), the line above as given, or a speculation.
+fn start<S: PixelSource>(
+    pic: &Picture,
+    first: &BarSpan,
+    above: Option<&BaseLine>,
+    assume: Option<Vec<u8>>,
+    tr: &mut Tracer<'_, S>,
+) -> Start {
+    let parity = line_is_odd(first.index);
+    if first.index == 0 {
+        assert!(above.is_none(), "the top bar has no line above it");
+        let mut density = initial_density(pic.width, pic.hstep);
+        let mut line = vec![Color::ZERO; pic.width as usize];
+        fill_scanline(&mut line, first.top, &mut density, parity, pic.hstep, tr);
+        return Start {
+            top: Some(line),
+            density,
+            parity,
+            speculation: None,
+        };
+    }
+    match above {
+        Some(line) => {
+            assert_eq!(line.y, first.top, "the line above bar {}", first.index);
+            assert_eq!(
+                line.colors.len(),
+                pic.width as usize,
+                "width of the line above"
+            );
+            assert_eq!(line.parity, parity, "parity of the line above");
+            Start {
+                top: Some(line.colors.clone()),
+                density: line.density.clone(),
+                parity,
+                speculation: None,
+            }
+        }
+        None => {
+            let density = assume.unwrap_or_else(|| assumed_density(pic.width, pic.hstep));
+            Start {
+                top: None,
+                speculation: Some(Speculation {
+                    assumed_density: density.clone(),
+                    parity,
+                }),
+                density,
+                parity,
+            }
+        }
+    }
+}
+
+/// Fill one scanbar below the line `top` (unknown when speculating): its
+/// bottom base line, then its interior, then any small sources drawn in.
+/// Returns its rows, the bottom base line first.
+fn fill_bar<S: PixelSource>(
+    pic: &Picture,
+    span: &BarSpan,
+    top: Option<&[Color]>,
+    density: &mut [u8],
+    parity: bool,
+    tr: &mut Tracer<'_, S>,
+) -> Vec<Color> {
+    let (w, ysize) = (pic.width as usize, span.ysize() as usize);
+    let mut rows = vec![Color::ZERO; (ysize + 1) * w];
+    fill_scanline(&mut rows[..w], span.bottom, density, parity, pic.hstep, tr);
+    let drawn = match top {
+        Some(top) => {
+            rows[ysize * w..].copy_from_slice(top);
+            fill_scanbar(&mut rows, w, span.bottom, tr);
+            ysize
+        }
+        None => 1, // speculative first bar: only its bottom line is known
+    };
+    let mut region = SourceRegion {
+        x0: pic.x0,
+        y0: pic.y0 + span.bottom,
+        width: pic.width,
+        pixels: &mut rows[..drawn * w],
+    };
+    tr.src.draw_sources(&mut region);
+    rows.truncate(ysize * w);
+    rows
 }
