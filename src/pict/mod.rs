@@ -43,11 +43,13 @@ mod window;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_window;
 
 pub use bars::{reconcile, render_bars, speculate_bars, BarsOutput, Reconciled, Speculation};
 pub use sample::{bigdiff, Memo};
 pub use scanline::BaseLine;
-pub use window::{render_image, render_window, PictStats, Rect, WindowOutput};
+pub use window::{render_image, render_window, windows, PictStats, Rect, WindowOutput};
 
 use crate::color::Color;
 use serde::{Deserialize, Serialize};

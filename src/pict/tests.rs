@@ -1,14 +1,13 @@
 //! Unit tests of the sampling rule and the piece API.
 
 use super::*;
-use crate::image::Image;
 use std::collections::HashSet;
 
 /// A picture with a smooth gradient, a sharp-edged disc and sparse bright
 /// single-pixel dots, so refinement matters.
-struct Scene {
-    width: u32,
-    height: u32,
+pub(super) struct Scene {
+    pub width: u32,
+    pub height: u32,
 }
 
 impl PixelSource for Scene {
@@ -35,7 +34,7 @@ impl PixelSource for Flat {
     }
 }
 
-fn params(width: u32, height: u32, ps: u32) -> PictParams {
+pub(super) fn params(width: u32, height: u32, ps: u32) -> PictParams {
     PictParams {
         width,
         height,
@@ -181,65 +180,6 @@ fn constant_image_traces_only_the_base_grid() {
         }
         let img = render_image(&p, &Flat).0;
         assert!(img.pixels.iter().all(|c| *c == [0.5, 0.25, 1.0]));
-    }
-}
-
-#[test]
-fn whole_image_window_is_the_sequential_render() {
-    for ps in [1, 3, 4, 8] {
-        let p = params(61, 47, ps);
-        let src = Scene {
-            width: 61,
-            height: 47,
-        };
-        let (seq, stats) = render_image(&p, &src);
-        let window = Rect {
-            x0: 0,
-            y0: 0,
-            width: 61,
-            height: 47,
-        };
-        let win = render_window(&p, window, &src, &mut Memo::new());
-        let mut image = Image::new(61, 47);
-        assert_eq!(win.paste(&mut image), 0);
-        assert_eq!(image, seq, "-ps {ps}");
-        assert_eq!(win.traced, stats.traced);
-    }
-}
-
-#[test]
-fn tiled_windows_trace_more_than_the_sequential_render() {
-    for ps in [2, 4, 6] {
-        let (w, h) = (120, 90);
-        let p = params(w, h, ps);
-        let src = Scene {
-            width: w,
-            height: h,
-        };
-        let (_, stats) = render_image(&p, &src);
-        let mut image = Image::new(w as usize, h as usize);
-        let mut memo = Memo::new();
-        let mut traced = 0;
-        for (i, j) in (0..4).flat_map(|i| (0..4).map(move |j| (i, j))) {
-            let window = Rect {
-                x0: i * w / 4,
-                y0: j * h / 4,
-                width: (i + 1) * w / 4 - i * w / 4,
-                height: (j + 1) * h / 4 - j * h / 4,
-            };
-            let out = render_window(&p, window, &src, &mut memo);
-            assert_eq!(out.traced as usize, out.samples.len());
-            traced += out.traced;
-            out.paste(&mut image);
-        }
-        assert_eq!(traced, memo.traced());
-        assert!(
-            traced >= stats.traced,
-            "-ps {ps}: {traced} < {}",
-            stats.traced
-        );
-        // Every pixel written: no tile left black (the scene is never 0).
-        assert!(image.pixels.iter().all(|c| c[0] > 0.0));
     }
 }
 

@@ -72,6 +72,40 @@ pub(super) fn paste_rows(
     bad
 }
 
+/// The image cut into `count` uniform windows (the `window` strategy's
+/// `--windows N`): `a` columns by `b` rows with `a * b = count`, chosen to
+/// make the windows as square as possible; window edges at `i * width / a`
+/// and `j * height / b`. Listed top row first, left to right. `None` when
+/// `count` windows cannot all hold a pixel.
+pub fn windows(params: &PictParams, count: u32) -> Option<Vec<Rect>> {
+    let (w, h) = (params.width, params.height);
+    let squareness = |a: u32| {
+        let (ww, wh) = (
+            f64::from(w) / f64::from(a),
+            f64::from(h) * f64::from(a) / f64::from(count),
+        );
+        (ww / wh).ln().abs()
+    };
+    let cols = (1..=count)
+        .filter(|a| count % a == 0 && *a <= w && count / a <= h)
+        .min_by(|a, b| squareness(*a).total_cmp(&squareness(*b)))?;
+    let rows = count / cols;
+    let mut out = Vec::with_capacity(count as usize);
+    for r in 0..rows {
+        let (top, bottom) = (r * h / rows, (r + 1) * h / rows); // rows from the top
+        for c in 0..cols {
+            let (x0, x1) = (c * w / cols, (c + 1) * w / cols);
+            out.push(Rect {
+                x0,
+                y0: h - bottom,
+                width: x1 - x0,
+                height: bottom - top,
+            });
+        }
+    }
+    Some(out)
+}
+
 /// Render `window` as its own small rpict image: its scanbars, base-line
 /// grid and density vector start afresh at the window's top left, so
 /// windows trace more pixels than the sequential render (DESIGN.md section
