@@ -12,9 +12,13 @@ use serde::{Deserialize, Serialize};
 /// rows `y0..y0+height` counted from the bottom.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Rect {
+    /// First column.
     pub x0: u32,
+    /// First (lowest) row, rpict y.
     pub y0: u32,
+    /// Columns.
     pub width: u32,
+    /// Rows.
     pub height: u32,
 }
 
