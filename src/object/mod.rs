@@ -1,1 +1,187 @@
-//! placeholder
+//! Surfaces: polygon, sphere and bubble, cone, cup, cylinder and tube, ring,
+//! and the distant `source` (Radiance's o_face.c, face.c, sphere.c,
+//! o_cone.c, cone.c and the source part of srcsupp.c).
+//!
+//! Every surface is built once from its [`Primitive`] (all checking and
+//! precomputation happens there, so bad input is a [`SceneError`], never a
+//! panic), then intersected in f64. Self-hits are avoided without any
+//! absolute epsilon (DESIGN.md section 2): the caller says whether the ray
+//! starts on the surface (`leaving`), a planar surface being left is never
+//! hit again, a curved one only at its far side, and the only tolerance is
+//! [`REL_EPS`] times the magnitude of the numbers involved.
+
+mod cone;
+mod face;
+mod ring;
+mod source;
+mod sphere;
+
+pub use cone::Cone;
+pub use face::Face;
+pub use ring::Ring;
+pub use source::DistantSource;
+pub use sphere::Sphere;
+
+use crate::raytrace::Ray;
+use crate::scene::{Primitive, SceneError, SceneErrorKind};
+use glam::DVec3;
+
+/// Relative tolerance of the intersection routines: a distance smaller than
+/// `REL_EPS` times the size of the coordinates it was computed from is
+/// rounding noise (about 450 units of f64 rounding), not geometry.
+pub const REL_EPS: f64 = 1e-13;
+
+/// One surface of the scene: a closed set, matched in the hot path.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Object {
+    /// `polygon`.
+    Face(Face),
+    /// `sphere` or `bubble`.
+    Sphere(Sphere),
+    /// `cone`, `cup`, `cylinder` or `tube`.
+    Cone(Cone),
+    /// `ring`.
+    Ring(Ring),
+}
+
+impl Object {
+    /// Builds the surface a primitive describes. `Ok(None)` for types that
+    /// are not surfaces (materials, ...) and for `source`, which is a
+    /// [`DistantSource`] and not in the BVH.
+    pub fn from_primitive(p: &Primitive) -> Result<Option<Object>, SceneError> {
+        let object = match p.ptype.as_str() {
+            "polygon" => Object::Face(Face::from_primitive(p)?),
+            "sphere" | "bubble" => Object::Sphere(Sphere::from_primitive(p)?),
+            "cone" | "cup" | "cylinder" | "tube" => Object::Cone(Cone::from_primitive(p)?),
+            "ring" => Object::Ring(Ring::from_primitive(p)?),
+            _ => return Ok(None),
+        };
+        Ok(Some(object))
+    }
+
+    /// Axis-aligned bounds (min, max), in f64; they contain the surface.
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        match self {
+            Object::Face(f) => f.bounds(),
+            Object::Sphere(s) => s.bounds(),
+            Object::Cone(c) => c.bounds(),
+            Object::Ring(r) => r.bounds(),
+        }
+    }
+
+    /// The nearest intersection distance in (0, `tmax`), if any.
+    /// `leaving` says the ray starts on this surface.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, tmax: f64, leaving: bool) -> Option<f64> {
+        match self {
+            Object::Face(f) => f.intersect(ray, tmax, leaving),
+            Object::Sphere(s) => s.intersect(ray, tmax, leaving),
+            Object::Cone(c) => c.intersect(ray, tmax, leaving),
+            Object::Ring(r) => r.intersect(ray, tmax, leaving),
+        }
+    }
+
+    /// Unit surface normal at a point on the surface, oriented as Radiance
+    /// orients it: outward for sphere, cone and cylinder, inward for bubble,
+    /// cup and tube, by vertex order for a polygon, by the given normal for
+    /// a ring.
+    #[inline]
+    pub fn normal_at(&self, point: DVec3) -> DVec3 {
+        match self {
+            Object::Face(f) => f.normal,
+            Object::Sphere(s) => s.normal_at(point),
+            Object::Cone(c) => c.normal_at(point),
+            Object::Ring(r) => r.normal,
+        }
+    }
+}
+
+/// The real arguments of `p`, checked to be exactly `n` finite numbers.
+pub(crate) fn real_args(p: &Primitive, n: usize) -> Result<&[f64], SceneError> {
+    if p.rargs.len() != n {
+        return Err(bad_arguments(
+            p,
+            format!("expected {n} real arguments, got {}", p.rargs.len()),
+        ));
+    }
+    finite_args(p)
+}
+
+/// The real arguments of `p`, checked to be finite.
+pub(crate) fn finite_args(p: &Primitive) -> Result<&[f64], SceneError> {
+    match p.rargs.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(bad_arguments(
+            p,
+            format!("real argument {} is not a finite number", i + 1),
+        )),
+        None => Ok(&p.rargs),
+    }
+}
+
+/// A [`SceneErrorKind::Degenerate`] error for `p`.
+pub(crate) fn degenerate(p: &Primitive, reason: impl Into<String>) -> SceneError {
+    SceneError::new(
+        p.span.clone(),
+        SceneErrorKind::Degenerate {
+            ptype: p.ptype.clone(),
+            name: p.name.clone(),
+            reason: reason.into(),
+        },
+    )
+}
+
+/// A [`SceneErrorKind::BadArguments`] error for `p`.
+pub(crate) fn bad_arguments(p: &Primitive, reason: impl Into<String>) -> SceneError {
+    SceneError::new(
+        p.span.clone(),
+        SceneErrorKind::BadArguments {
+            ptype: p.ptype.clone(),
+            name: p.name.clone(),
+            reason: reason.into(),
+        },
+    )
+}
+
+/// The vector of arguments `i..i+3`.
+#[inline]
+pub(crate) fn vec_at(a: &[f64], i: usize) -> DVec3 {
+    DVec3::new(a[i], a[i + 1], a[i + 2])
+}
+
+/// The largest absolute coordinate of `v`: the scale rounding works at.
+#[inline]
+pub(crate) fn mag(v: DVec3) -> f64 {
+    v.abs().max_element()
+}
+
+/// Half-extents of a disc of radius `r` with unit normal `n`, per axis.
+#[inline]
+pub(crate) fn disc_extent(n: DVec3, r: f64) -> DVec3 {
+    (DVec3::ONE - n * n).max(DVec3::ZERO).sqrt() * r
+}
+
+/// The roots of `a t² + b t + c = 0`, ascending, computed without
+/// cancellation; `None` when there is no real root or no equation.
+#[inline]
+pub(crate) fn quadratic(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
+    if a == 0.0 {
+        if b == 0.0 {
+            return None;
+        }
+        let t = -c / b;
+        return Some((t, t));
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let q = -0.5 * (b + disc.sqrt().copysign(b));
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (q / a, c / q);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
+#[cfg(test)]
+pub(crate) mod testutil;

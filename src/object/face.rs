@@ -1,0 +1,189 @@
+//! Polygons (Radiance's `polygon`, o_face.c and face.c).
+//!
+//! A polygon is a list of vertices, the last joined to the first. Its normal
+//! follows the right-hand rule of the vertex order (seen from the front, the
+//! vertices run counter-clockwise), as Radiance computes it: the sum of the
+//! fan of cross products from the first vertex. Any vertex count and concave
+//! outlines are allowed; holes are cut by a seam, two coincident edges that
+//! run to the hole and back, which the crossing count below cancels out.
+
+use super::{bad_arguments, degenerate, finite_args, mag, vec_at, REL_EPS};
+use crate::raytrace::Ray;
+use crate::scene::{Primitive, SceneError};
+use glam::{DVec2, DVec3};
+
+/// Radiance's FTINY: the relative tolerance its `inface` test uses to call a
+/// point on an edge.
+const FTINY: f64 = 1e-6;
+
+/// Allowed distance of a vertex from the plane, relative to the polygon's
+/// size, before a "non-planar vertex" warning (Radiance's VERTEPS).
+const VERTEPS: f64 = 1e-5;
+
+/// A planar polygon with its plane and 2D outline precomputed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Face {
+    /// Unit normal, by the right-hand rule of the vertex order.
+    pub normal: DVec3,
+    /// The plane is `normal . x == offset`.
+    pub offset: f64,
+    /// Area of the polygon.
+    pub area: f64,
+    /// The dominant axis of the normal: the outline is projected along it.
+    ax: usize,
+    /// Origin of the 2D outline, in projected coordinates; the outline is
+    /// kept relative to it so that point tests are exact far from 0.
+    origin: DVec2,
+    /// The vertices projected along `ax`, minus `origin`.
+    outline: Vec<DVec2>,
+    lo: DVec3,
+    hi: DVec3,
+}
+
+/// Radiance's relative equality test (FRELEQ).
+#[inline]
+fn freleq(a: f64, b: f64) -> bool {
+    (a - b).abs() <= FTINY * 0.5 * (a.abs() + b.abs())
+}
+
+impl Face {
+    /// Builds a polygon from its 3n real arguments.
+    pub fn from_primitive(p: &Primitive) -> Result<Face, SceneError> {
+        let args = finite_args(p)?;
+        if args.len() % 3 != 0 {
+            return Err(bad_arguments(
+                p,
+                format!("expected 3 real arguments per vertex, got {}", args.len()),
+            ));
+        }
+        let mut verts: Vec<DVec3> = (0..args.len() / 3).map(|i| vec_at(args, 3 * i)).collect();
+        if verts.len() < 3 {
+            return Err(degenerate(
+                p,
+                format!("{} vertices, a polygon needs at least 3", verts.len()),
+            ));
+        }
+        let (lo, hi) = verts
+            .iter()
+            .fold((verts[0], verts[0]), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        let size = (hi - lo).length();
+        let scale = mag(lo).max(mag(hi));
+        // A closing vertex equal to the first is dropped, as Radiance does.
+        if verts.len() > 3 && verts[0].distance(verts[verts.len() - 1]) <= REL_EPS * scale {
+            verts.pop();
+        }
+        let mut sum = DVec3::ZERO;
+        for i in 2..verts.len() {
+            sum += (verts[i - 1] - verts[0]).cross(verts[i] - verts[0]);
+        }
+        let twice_area = sum.length();
+        if twice_area.is_nan() || twice_area <= 1e-12 * size * size {
+            return Err(degenerate(p, "zero area"));
+        }
+        let normal = sum / twice_area;
+        let offset = verts.iter().map(|v| normal.dot(*v)).sum::<f64>() / verts.len() as f64;
+        let off_plane = verts
+            .iter()
+            .map(|v| (normal.dot(*v) - offset).abs())
+            .fold(0.0, f64::max);
+        if off_plane > VERTEPS * size {
+            tracing::warn!("{}: polygon \"{}\": non-planar vertex", p.span, p.name);
+        }
+        let ax = dominant_axis(normal);
+        let (xi, yi) = projection(ax);
+        let origin = DVec2::new(0.5 * (lo[xi] + hi[xi]), 0.5 * (lo[yi] + hi[yi]));
+        let outline = verts
+            .iter()
+            .map(|v| DVec2::new(v[xi], v[yi]) - origin)
+            .collect();
+        Ok(Face {
+            normal,
+            offset,
+            area: 0.5 * twice_area,
+            ax,
+            origin,
+            outline,
+            lo,
+            hi,
+        })
+    }
+
+    /// Bounds of the vertices.
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        (self.lo, self.hi)
+    }
+
+    /// Nearest hit in (0, `tmax`). A ray leaving the polygon never hits it
+    /// again (it is planar); a ray starting in its plane (within rounding)
+    /// does not hit it either.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, tmax: f64, leaving: bool) -> Option<f64> {
+        if leaving {
+            return None;
+        }
+        let rdot = ray.dir.dot(self.normal);
+        if rdot == 0.0 {
+            return None;
+        }
+        let dist = self.offset - self.normal.dot(ray.org);
+        if dist.abs() <= REL_EPS * (self.offset.abs() + mag(ray.org)) {
+            return None;
+        }
+        let t = dist / rdot;
+        if !(t > 0.0 && t < tmax) {
+            return None;
+        }
+        self.contains(ray.at(t)).then_some(t)
+    }
+
+    /// Whether a point of the plane lies inside the polygon: Radiance's
+    /// `inface` crossing count along +x in the dominant projection, with
+    /// points on an edge counted as inside.
+    pub fn contains(&self, p: DVec3) -> bool {
+        let (xi, yi) = projection(self.ax);
+        let x = p[xi] - self.origin.x;
+        let y = p[yi] - self.origin.y;
+        let mut crossings = 0u32;
+        let mut p0 = self.outline[self.outline.len() - 1];
+        for &p1 in &self.outline {
+            if (p0.y > y) != (p1.y > y) {
+                let right = (p0.x > x) as u32 + (p1.x > x) as u32;
+                if right == 2 {
+                    crossings += 1;
+                } else if right == 1 {
+                    let prod_a = (p0.y - y) * (p1.x - x);
+                    let prod_b = (p0.x - x) * (p1.y - y);
+                    if freleq(prod_a, prod_b) {
+                        return true;
+                    }
+                    crossings += ((p1.y > p0.y) != (prod_a > prod_b)) as u32;
+                } else if freleq(p0.x, x) && freleq(p1.x, x) {
+                    return true;
+                }
+            } else if freleq(p0.y, y) && freleq(p1.y, y) && ((p0.x > x) != (p1.x > x)) {
+                return true;
+            }
+            p0 = p1;
+        }
+        crossings & 1 == 1
+    }
+}
+
+/// The axis of the normal's largest component, with Radiance's tie rule.
+fn dominant_axis(n: DVec3) -> usize {
+    let mut ax = usize::from(n.y.abs() > n.x.abs());
+    if n.z.abs() > n[ax].abs() {
+        ax = 2;
+    }
+    ax
+}
+
+/// The two axes kept when projecting along `ax`, in Radiance's order.
+fn projection(ax: usize) -> (usize, usize) {
+    let xi = (ax + 1) % 3;
+    (xi, (xi + 1) % 3)
+}
+
+#[cfg(test)]
+#[path = "face_tests.rs"]
+mod tests;
