@@ -7,8 +7,9 @@
 //! never culled. Only the object tests decide hits, in f64.
 
 use glam::{DVec3, Vec3A};
-use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
-use std::time::Duration;
+use obvhs::aabb::Aabb;
+use obvhs::bvh2::{leaf_collapser::collapse, reinsertion::ReinsertionOptimizer, Bvh2};
+use obvhs::ploc::{PlocBuilder, PlocSearchDistance, SortPrecision};
 
 /// Depth of the fixed traversal stack. A tree from `obvhs` deeper than this
 /// is replaced by a median-split tree, whose depth is at most 33.
@@ -17,8 +18,10 @@ pub(crate) const STACK: usize = 64;
 /// Coordinates are clamped to this magnitude in f32 so no box is infinite.
 const COORD_LIMIT: f64 = 1e30;
 
-/// Unit roundoff of f32.
-const EPS32: f64 = f32::EPSILON as f64 * 0.5;
+/// Relative error bound of an f32 slab distance `(b - o) * inv`: three
+/// roundings (the subtraction, the product, the inverse) and two more for
+/// widening, with room to spare: 8 units of f32 rounding.
+const REL32: f32 = f32::EPSILON * 4.0;
 
 /// A direction component smaller than this is treated as this (keeps the
 /// f32 inverse finite); the position error that causes is in the slack.
@@ -44,11 +47,12 @@ pub(crate) struct Bvh {
     center: DVec3,
     /// Half the diagonal of all boxes.
     radius: f64,
-    /// The largest absolute coordinate of any box.
-    max_abs: f64,
 }
 
-/// The f32 form of a ray for box tests, with its slack.
+/// The f32 form of a ray for box tests, with its slack: a bound on the
+/// error, in distance along the ray, of rounding its origin to f32 and of
+/// bounding its direction components away from 0. The relative error of
+/// the f32 slab arithmetic is added per box ([`REL32`]).
 pub(crate) struct RayBox {
     org: Vec3A,
     inv: Vec3A,
@@ -82,10 +86,10 @@ fn next_toward_neg(f: f32) -> f32 {
     }
 }
 
-/// The f32 box containing the f64 box `(lo, hi)`, padded by a few f32 units
-/// of its magnitude.
+/// The f32 box containing the f64 box `(lo, hi)`, padded by 1e-12 of its
+/// magnitude to cover the rounding of the f64 bounds themselves.
 pub(crate) fn outward(lo: DVec3, hi: DVec3) -> Aabb {
-    let pad = (lo.abs().max(hi.abs()) * 2f64.powi(-21)).max(DVec3::splat(1e-37));
+    let pad = (lo.abs().max(hi.abs()) * 1e-12).max(DVec3::splat(1e-37));
     let (lo, hi) = (lo - pad, hi + pad);
     Aabb::new(
         Vec3A::new(f32_down(lo.x), f32_down(lo.y), f32_down(lo.z)),
@@ -103,6 +107,25 @@ pub(crate) fn t_up(t: f64) -> f32 {
     }
 }
 
+/// The steps of obvhs's `build_bvh2` with its `medium_build` parameters,
+/// without the debug-build validation, which panics on trees deeper than it
+/// expects (many identical boxes); such trees are replaced, see [`STACK`].
+fn ploc(boxes: &[Aabb]) -> Bvh2 {
+    let indices = (0..boxes.len() as u32).collect();
+    let mut bvh = PlocBuilder::with_capacity(boxes.len()).build(
+        PlocSearchDistance::Medium,
+        boxes,
+        indices,
+        SortPrecision::U64,
+        3,
+    );
+    let mut reinsertion = ReinsertionOptimizer::default();
+    reinsertion.run(&mut bvh, 0.05, None);
+    collapse(&mut bvh, 8, 3.0);
+    reinsertion.run(&mut bvh, 0.1, None);
+    bvh
+}
+
 impl Bvh {
     /// Builds the tree over f64 bounds (one per item, in item order).
     pub(crate) fn build(bounds: &[(DVec3, DVec3)]) -> Bvh {
@@ -110,11 +133,7 @@ impl Bvh {
         if boxes.is_empty() {
             return Bvh::default();
         }
-        let built = build_bvh2(
-            &boxes,
-            BvhBuildParams::medium_build(),
-            &mut Duration::default(),
-        );
+        let built = ploc(&boxes);
         let mut bvh = Bvh {
             nodes: built
                 .nodes
@@ -210,7 +229,6 @@ impl Bvh {
         let (lo, hi) = (root.min.as_dvec3(), root.max.as_dvec3());
         self.center = 0.5 * (lo + hi);
         self.radius = 0.5 * (hi - lo).length();
-        self.max_abs = lo.abs().max(hi.abs()).max_element();
     }
 
     /// The f32 ray for box tests, with the slack that makes them conservative.
@@ -221,9 +239,7 @@ impl Bvh {
         let d = DVec3::select(tiny, DVec3::splat(MIN_DIR).copysign(dir), dir);
         let inv = d.recip();
         let reach = (org - self.center).length() + self.radius;
-        let slack = 2.0 * o_err
-            + 32.0 * EPS32 * (org.abs() + self.max_abs)
-            + DVec3::splat(MIN_DIR * reach + 1e-37);
+        let slack = 2.0 * o_err + DVec3::splat(MIN_DIR * reach + 1e-37);
         RayBox {
             org: o32,
             inv: inv.as_vec3a(),
@@ -307,8 +323,9 @@ impl RayBox {
     fn enter(&self, node: &Node, tmax: f32) -> f32 {
         let t1 = (node.min - self.org) * self.inv;
         let t2 = (node.max - self.org) * self.inv;
-        let near = (t1.min(t2) - self.slack).max_element().max(0.0);
-        let far = (t1.max(t2) + self.slack).min_element().min(tmax);
+        let (lo, hi) = (t1.min(t2), t1.max(t2));
+        let near = (lo - self.slack - lo.abs() * REL32).max_element().max(0.0);
+        let far = (hi + self.slack + hi.abs() * REL32).min_element().min(tmax);
         if near <= far {
             near
         } else {

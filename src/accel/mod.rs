@@ -172,4 +172,6 @@ impl Geometry {
 }
 
 #[cfg(test)]
+mod precision_tests;
+#[cfg(test)]
 mod tests;

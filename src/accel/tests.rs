@@ -13,7 +13,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
 /// A random unit vector; one in eight is along an axis.
-fn direction(rng: &mut Pcg64) -> DVec3 {
+pub(super) fn direction(rng: &mut Pcg64) -> DVec3 {
     if rng.random_range(0..8) == 0 {
         let mut d = DVec3::ZERO;
         d[rng.random_range(0..3)] = if rng.random() { 1.0 } else { -1.0 };
@@ -27,12 +27,12 @@ fn direction(rng: &mut Pcg64) -> DVec3 {
     }
 }
 
-fn point(rng: &mut Pcg64, offset: DVec3, size: f64) -> DVec3 {
+pub(super) fn point(rng: &mut Pcg64, offset: DVec3, size: f64) -> DVec3 {
     offset + (DVec3::new(rng.random(), rng.random(), rng.random()) * 2.0 - 1.0) * size
 }
 
 /// A random object of size about `s` near `c`.
-fn random_object(rng: &mut Pcg64, c: DVec3, s: f64) -> Object {
+pub(super) fn random_object(rng: &mut Pcg64, c: DVec3, s: f64) -> Object {
     let r = s * rng.random_range(0.05..1.0);
     let v = |rng: &mut Pcg64| point(rng, c, s);
     match rng.random_range(0..5) {
@@ -86,7 +86,7 @@ fn random_scene(rng: &mut Pcg64, n: usize, offset: DVec3, size: f64) -> Geometry
 }
 
 /// The nearest hit by testing every surface.
-fn brute_force(g: &Geometry, ray: &Ray, leaving: Option<u32>, tmax: f64) -> Option<f64> {
+pub(super) fn brute_force(g: &Geometry, ray: &Ray, leaving: Option<u32>, tmax: f64) -> Option<f64> {
     let mut best = tmax;
     for (i, s) in g.surfaces.iter().enumerate() {
         if let Some(t) = s.object.intersect(ray, best, leaving == Some(i as u32)) {
@@ -186,43 +186,6 @@ fn identical_boxes() {
     assert_eq!(hit.surface, 499);
     assert!((hit.t - (6.0 - 499e-9)).abs() < 1e-12);
     assert!((1..=500).contains(&tests));
-}
-
-/// Axis-aligned rays onto flat polygons far from the origin: zero direction
-/// components and zero-thickness bounds, where f32 box tests go wrong first.
-#[test]
-fn axis_rays_onto_flat_polygons_far_away() {
-    let z = 1e6 + 0.1;
-    let tile = |x: f64, y: f64| {
-        let s = 1e-3;
-        let pts = [x, y, z, x + s, y, z, x + s, y + s, z, x, y + s, z];
-        Surface {
-            object: object("polygon", &pts),
-            prim: 0,
-        }
-    };
-    let base = DVec3::new(1e6, 1e6, z);
-    let surfaces = (0..100)
-        .map(|i| {
-            tile(
-                base.x + (i % 10) as f64 * 1e-3,
-                base.y + (i / 10) as f64 * 1e-3,
-            )
-        })
-        .collect();
-    let g = Geometry::from_surfaces(surfaces, Vec::new());
-    let mut tests = 0;
-    for i in 1..100 {
-        for j in 1..100 {
-            let p = DVec3::new(base.x + i as f64 * 1e-4, base.y + j as f64 * 1e-4, z);
-            for d in [-DVec3::Z, DVec3::Z] {
-                let ray = Ray::new(p - d * 2.0, d);
-                let hit = g.intersect(&ray, None, f64::INFINITY, &mut tests);
-                assert!(hit.is_some(), "missed the tiles at {p}");
-                assert!((hit.unwrap().t - 2.0).abs() < 1e-9);
-            }
-        }
-    }
 }
 
 /// Rays that leave a surface at 1e6 from the origin never hit it again,
