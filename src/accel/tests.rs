@@ -169,7 +169,8 @@ fn median_split_tree_equals_brute_force() {
     assert!(check_scene(&g, &mut rng, DVec3::ZERO, 10.0, 400) > 100);
 }
 
-/// Many identical boxes (a degenerate case for builders) stay shallow.
+/// Many identical boxes (a degenerate case for builders) give a shallow
+/// tree that fits the fixed traversal stack.
 #[test]
 fn identical_boxes() {
     let surfaces = (0..500)
@@ -179,7 +180,8 @@ fn identical_boxes() {
         })
         .collect();
     let g = Geometry::from_surfaces(surfaces, Vec::new());
-    assert!(g.bvh.depth() <= super::bvh::STACK);
+    // PLOC makes a chain about 259 deep here; the median split replaces it.
+    assert!(g.bvh.depth() <= 9, "depth {}", g.bvh.depth());
     let mut tests = 0;
     let ray = Ray::new(DVec3::new(1.0, 2.0, 10.0), -DVec3::Z);
     let hit = g.intersect(&ray, None, f64::INFINITY, &mut tests).unwrap();
