@@ -75,7 +75,7 @@ fn random_scene(rng: &mut Pcg64, n: usize, offset: DVec3, size: f64) -> Geometry
     let surfaces = (0..n)
         .map(|prim| {
             let c = point(rng, offset, size);
-            let s = size * rng.random_range(0.01..0.3);
+            let s = size * rng.random_range(0.02..0.5);
             Surface {
                 object: random_object(rng, c, s),
                 prim,
@@ -102,7 +102,17 @@ fn check_scene(g: &Geometry, rng: &mut Pcg64, offset: DVec3, size: f64, rays: us
     let mut hits = 0;
     let mut tests = 0;
     for _ in 0..rays {
-        let mut ray = Ray::new(point(rng, offset, 1.5 * size), direction(rng));
+        let org = point(rng, offset, 1.5 * size);
+        // Half the rays aim at a surface, near the middle of its bounds.
+        let mut ray = if rng.random() {
+            let (lo, hi) = g.surfaces[rng.random_range(0..g.surfaces.len())]
+                .object
+                .bounds();
+            let to = point(rng, 0.5 * (lo + hi), 0.3 * (hi - lo).max_element());
+            Ray::new(org, (to - org).try_normalize().unwrap_or(DVec3::X))
+        } else {
+            Ray::new(org, direction(rng))
+        };
         let mut leaving = None;
         for _bounce in 0..3 {
             let tmax = if rng.random_range(0..4) == 0 {
@@ -134,7 +144,7 @@ fn check_scene(g: &Geometry, rng: &mut Pcg64, offset: DVec3, size: f64, rays: us
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
     #[test]
     fn bvh_equals_brute_force(
         seed in any::<u64>(),
@@ -145,7 +155,8 @@ proptest! {
         let mut rng = Pcg64::seed_from_u64(seed);
         let offset = if far { DVec3::new(1e6, -1e6, 1e6) } else { DVec3::ZERO };
         let g = random_scene(&mut rng, n, offset, scale);
-        check_scene(&g, &mut rng, offset, scale, 100);
+        let hits = check_scene(&g, &mut rng, offset, scale, 100);
+        prop_assert!(n < 50 || hits >= 20, "only {} hits", hits);
     }
 }
 
@@ -279,8 +290,11 @@ fn distant_sources_and_build() {
     assert_eq!(g.distant_source_hit(tilted), Some(1));
     assert_eq!(g.distant_source_hits(DVec3::Z).collect::<Vec<_>>(), [0, 1]);
     assert_eq!(g.distant_source_hit(-DVec3::Z), None);
-    assert_eq!(g.bounds(), (DVec3::splat(-1.0), DVec3::new(1.0, 1.0, 2.0)));
-    assert_eq!(g.scene_size(), 3.0);
+    let (lo, hi) = g.bounds();
+    assert!(
+        lo.distance(DVec3::splat(-1.0)) < 1e-4 && hi.distance(DVec3::new(1.0, 1.0, 2.0)) < 1e-4
+    );
+    assert!((g.scene_size() - 3.0).abs() < 1e-4);
     let mut tests = 0;
     let up = Ray::new(DVec3::new(0.2, 0.2, -5.0), DVec3::Z);
     let hit = g.intersect(&up, None, f64::INFINITY, &mut tests).unwrap();

@@ -91,6 +91,7 @@ impl Face {
         }
         let ax = dominant_axis(normal);
         let (xi, yi) = projection(ax);
+        let (lo, hi) = plane_bounds(&verts, normal, offset, ax, lo, hi);
         let origin = DVec2::new(0.5 * (lo[xi] + hi[xi]), 0.5 * (lo[yi] + hi[yi]));
         let outline = verts
             .iter()
@@ -167,6 +168,28 @@ impl Face {
         }
         crossings & 1 == 1
     }
+}
+
+/// Bounds of the points the polygon can be hit at: hits lie in the plane,
+/// inside the outline projected along `ax`, so for a non-planar polygon they
+/// can lie outside the vertices' bounds; the vertices moved along `ax` into
+/// the plane bound them. Padded for points `contains` calls on an edge.
+fn plane_bounds(
+    verts: &[DVec3],
+    normal: DVec3,
+    offset: f64,
+    ax: usize,
+    lo: DVec3,
+    hi: DVec3,
+) -> (DVec3, DVec3) {
+    let (mut lo, mut hi) = (lo, hi);
+    for v in verts {
+        let mut w = *v;
+        w[ax] += (offset - normal.dot(*v)) / normal[ax];
+        (lo, hi) = (lo.min(w), hi.max(w));
+    }
+    let pad = 4.0 * FTINY * (hi - lo).length();
+    (lo - pad, hi + pad)
 }
 
 /// The axis of the normal's largest component, with Radiance's tie rule.

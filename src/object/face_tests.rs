@@ -185,6 +185,38 @@ proptest! {
     }
 }
 
+/// Hits on a non-planar quad lie on the mean plane, which leaves the
+/// vertices' bounds; the polygon's bounds must still contain them.
+#[test]
+fn non_planar_hits_within_bounds() {
+    let quad = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.6],
+        [0.0, 1.0, 0.0],
+    ];
+    let q = object("polygon", &flat(&quad));
+    let (lo, hi) = q.bounds();
+    let mut hits = 0;
+    for i in 0..=20 {
+        for j in 0..=20 {
+            let (x, y) = (i as f64 / 20.0, j as f64 / 20.0);
+            let d = DVec3::new(0.1, -0.05, -1.0).normalize();
+            let ray = Ray::new(DVec3::new(x, y, 0.3) - d * 5.0, d);
+            if let Some(t) = q.intersect(&ray, f64::INFINITY, false) {
+                let p = ray.at(t);
+                assert!(
+                    p.cmpge(lo).all() && p.cmple(hi).all(),
+                    "{p} outside {lo} {hi}"
+                );
+                hits += 1;
+            }
+        }
+    }
+    assert!(hits > 300, "{hits}");
+    assert!(lo.z < 0.0, "the mean plane dips below the vertices");
+}
+
 #[test]
 fn closing_vertex_dropped() {
     let mut pts = SQUARE.to_vec();
