@@ -172,6 +172,8 @@ impl Geometry {
 }
 
 #[cfg(test)]
+mod peer_tests;
+#[cfg(test)]
 mod precision_tests;
 #[cfg(test)]
 mod tests;
