@@ -14,6 +14,9 @@ use crate::scene::{PrimIndex, SceneDescription, SceneError};
 use bvh::Bvh;
 use glam::DVec3;
 
+/// oconv's margin around the scene cube (OMARGIN, 10 FTINY).
+const OCONV_MARGIN: f64 = 1e-5;
+
 /// Index of a surface in [`Geometry::surfaces`].
 pub type SurfaceId = u32;
 
@@ -164,10 +167,14 @@ impl Geometry {
         (self.lo, self.hi)
     }
 
-    /// The size of the scene: the longest side of its bounds (Radiance's
-    /// octree cube size, without oconv's padding).
+    /// The size of the scene as Radiance's octree cube size: the longest
+    /// side of the bounds plus oconv's margin of 1e-5 on each side (0 for a
+    /// scene without surfaces).
     pub fn scene_size(&self) -> f64 {
-        (self.hi - self.lo).max_element()
+        if self.surfaces.is_empty() {
+            return 0.0;
+        }
+        (self.hi - self.lo).max_element() + 2.0 * OCONV_MARGIN
     }
 }
 

@@ -294,7 +294,13 @@ fn distant_sources_and_build() {
     assert!(
         lo.distance(DVec3::splat(-1.0)) < 1e-4 && hi.distance(DVec3::new(1.0, 1.0, 2.0)) < 1e-4
     );
-    assert!((g.scene_size() - 3.0).abs() < 1e-4);
+    assert!((g.scene_size() - 3.00002).abs() < 1e-4);
+    let sphere = Surface {
+        object: object("sphere", &[0.0, 0.0, 0.0, 1.0]),
+        prim: 0,
+    };
+    let one = Geometry::from_surfaces(vec![sphere], Vec::new());
+    assert_eq!(one.scene_size(), 2.0 + 2e-5);
     let mut tests = 0;
     let up = Ray::new(DVec3::new(0.2, 0.2, -5.0), DVec3::Z);
     let hit = g.intersect(&up, None, f64::INFINITY, &mut tests).unwrap();
@@ -355,4 +361,23 @@ fn empty_scene_and_counting() {
     assert_eq!(tests, 0, "the root box is behind the ray");
     assert!(g.occluded(&ray, None, 4.5, &mut tests));
     assert!(!g.occluded(&ray, None, 3.9, &mut tests));
+}
+
+/// Rays that no caller should make (zero or NaN direction, NaN origin) miss
+/// without panicking, and the geometry can be shared between threads.
+#[test]
+fn bad_rays_miss_and_geometry_is_shareable() {
+    fn shareable<T: Send + Sync>(_: &T) {}
+    let mut rng = Pcg64::seed_from_u64(1);
+    let g = random_scene(&mut rng, 50, DVec3::ZERO, 1.0);
+    shareable(&g);
+    let mut tests = 0;
+    for ray in [
+        Ray::new(DVec3::ZERO, DVec3::ZERO),
+        Ray::new(DVec3::ZERO, DVec3::NAN),
+        Ray::new(DVec3::NAN, DVec3::X),
+    ] {
+        assert_eq!(g.intersect(&ray, None, f64::INFINITY, &mut tests), None);
+        assert!(!g.occluded(&ray, None, f64::INFINITY, &mut tests));
+    }
 }
