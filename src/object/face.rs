@@ -6,6 +6,11 @@
 //! fan of cross products from the first vertex. Any vertex count and concave
 //! outlines are allowed; holes are cut by a seam, two coincident edges that
 //! run to the hole and back, which the crossing count below cancels out.
+//!
+//! Two deliberate differences from Radiance, both about scale: the outline
+//! is taken relative to the polygon's centre (Radiance's edge tolerance is
+//! relative to the coordinates, so it grows far from 0), and nearly
+//! parallel rays are not rejected by an absolute FTINY on the cosine.
 
 use super::{bad_arguments, degenerate, finite_args, mag, vec_at, REL_EPS};
 use crate::raytrace::Ray;
@@ -31,8 +36,9 @@ pub struct Face {
     pub area: f64,
     /// The dominant axis of the normal: the outline is projected along it.
     ax: usize,
-    /// Origin of the 2D outline, in projected coordinates; the outline is
-    /// kept relative to it so that point tests are exact far from 0.
+    /// Origin of the 2D outline, in projected coordinates. The outline is
+    /// kept relative to it, so that `inface`'s relative edge tolerance is
+    /// relative to the polygon's size rather than to its distance from 0.
     origin: DVec2,
     /// The vertices projected along `ax`, minus `origin`.
     outline: Vec<DVec2>,
