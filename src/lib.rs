@@ -15,5 +15,6 @@ pub mod object;
 pub mod pict;
 pub mod random;
 pub mod raytrace;
+pub mod render;
 pub mod scene;
 pub mod view;

@@ -21,3 +21,62 @@ impl Ray {
         self.org + self.dir * t
     }
 }
+
+/// Counts of rays traced and ray/object tests made, per kind (the counters
+/// of Radiance's raytrace.c, `nrays` and friends). Each thread keeps its own
+/// and they are merged at the end, so the hot path never shares a cache line.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct RayCounts {
+    /// Rays from the view point through the image.
+    pub primary: u64,
+    /// Shadow (source test) rays.
+    pub shadow: u64,
+    /// Specular reflection rays.
+    pub specular: u64,
+    /// Transmitted (refracted or straight-through) rays.
+    pub transmitted: u64,
+    /// Indirect (ambient) sample rays.
+    pub ambient: u64,
+    /// Ray/object intersection tests.
+    pub intersections: u64,
+}
+
+impl RayCounts {
+    /// Every ray of every kind.
+    pub fn total(&self) -> u64 {
+        self.primary + self.shadow + self.specular + self.transmitted + self.ambient
+    }
+
+    /// Adds another thread's counts to these.
+    pub fn merge(&mut self, o: &RayCounts) {
+        self.primary += o.primary;
+        self.shadow += o.shadow;
+        self.specular += o.specular;
+        self.transmitted += o.transmitted;
+        self.ambient += o.ambient;
+        self.intersections += o.intersections;
+    }
+}
+
+thread_local! {
+    static COUNTS: std::cell::Cell<RayCounts> = const { std::cell::Cell::new(RayCounts {
+        primary: 0, shadow: 0, specular: 0, transmitted: 0, ambient: 0, intersections: 0,
+    }) };
+}
+
+/// Updates this thread's ray counters.
+#[inline]
+pub fn count(f: impl FnOnce(&mut RayCounts)) {
+    COUNTS.with(|c| {
+        let mut v = c.get();
+        f(&mut v);
+        c.set(v);
+    });
+}
+
+/// Returns this thread's ray counters and resets them to zero; a worker
+/// thread calls it when its work is done and hands the result to whoever
+/// merges them.
+pub fn take_counts() -> RayCounts {
+    COUNTS.with(|c| c.replace(RayCounts::default()))
+}

@@ -1,6 +1,38 @@
-//! The `render` command line (Radiance's rpict and rad).
+//! The `render` command line (Radiance's rpict, with rad's habit of taking
+//! scene files directly): options in rpict's spelling, output by extension.
 
-/// Runs the command; returns the process exit status.
+mod args;
+mod run;
+mod stats;
+
+pub use args::{split_args, RenderArgs};
+pub use stats::{process_cpu_seconds, RenderStats};
+
+use clap::Parser;
+
+/// Runs the command with the process's arguments; returns the exit status.
 pub fn main() -> i32 {
-    0
+    let argv: Vec<String> = std::env::args().collect();
+    run_with(&argv)
+}
+
+/// Runs the command with the given arguments (`argv[0]` is the program).
+pub fn run_with(argv: &[String]) -> i32 {
+    let split = split_args(argv.get(1..).unwrap_or(&[]));
+    let mut clap_argv = vec![argv.first().cloned().unwrap_or_else(|| "render".into())];
+    clap_argv.extend(split.rest);
+    let args = match RenderArgs::try_parse_from(&clap_argv) {
+        Ok(a) => a,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    match run::render(&args, &split.view) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("render: {e}");
+            1
+        }
+    }
 }

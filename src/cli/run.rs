@@ -1,0 +1,155 @@
+//! One `render` run: load the scene, set up the view, render every scanbar
+//! with rpict's sampling, write the picture and the statistics.
+
+use super::args::RenderArgs;
+use super::stats::{RenderStats, Reporter};
+use crate::image::{self, Image};
+use crate::pict::{self, PictParams};
+use crate::raytrace::take_counts;
+use crate::render::{FrameRays, Renderer};
+use crate::scene::{self, LoadOptions};
+use crate::view::View;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::Path;
+use std::time::Instant;
+
+/// Everything that can stop a render, each with its own message.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("{0}")]
+    Scene(#[from] crate::scene::SceneError),
+    #[error("{0}")]
+    View(#[from] crate::view::ViewError),
+    #[error("{0}")]
+    Image(#[from] crate::image::ImageError),
+    #[error("{0}")]
+    Usage(String),
+    #[error("cannot write statistics to \"{path}\": {source}")]
+    Stats {
+        path: String,
+        source: std::io::Error,
+    },
+}
+
+/// Applies the view options, in order, to rpict's default view.
+fn build_view(view_args: &[String]) -> Result<View, RenderError> {
+    let mut view = View::default();
+    let mut i = 0;
+    while i < view_args.len() {
+        let used = view.parse_view_arg(&view_args[i..])?;
+        if used == 0 {
+            return Err(RenderError::Usage(format!(
+                "bad view option \"{}\"",
+                view_args[i]
+            )));
+        }
+        i += used;
+    }
+    view.setup()?;
+    Ok(view)
+}
+
+/// A progress bar on a terminal, nothing on a pipe.
+fn progress_bar(args: &RenderArgs, bars: u64) -> ProgressBar {
+    if args.no_progress || !std::io::stderr().is_terminal() {
+        return ProgressBar::with_draw_target(Some(bars), ProgressDrawTarget::hidden());
+    }
+    let pb = ProgressBar::new(bars);
+    pb.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {percent:>3}% scanbars {pos}/{len}, {elapsed} elapsed, ETA {eta}",
+        )
+        .expect("valid progress template"),
+    );
+    pb
+}
+
+/// Runs one render as the arguments say.
+pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError> {
+    let start = Instant::now();
+    let exposure = args
+        .exposure
+        .as_deref()
+        .map(image::parse_exposure)
+        .transpose()?;
+    let view = build_view(view_args)?;
+    let loaded = scene::load_files(
+        &args.scenes,
+        &LoadOptions {
+            skip_unsupported: args.skip_unsupported,
+        },
+    )?;
+    for w in &loaded.warnings {
+        eprintln!("render: warning: {w}");
+    }
+    let renderer = Renderer::new(loaded.scene)?;
+    let (width, height) = view.fit_resolution(args.xres, args.yres, args.pixel_aspect);
+    if width == 0 || height == 0 {
+        return Err(RenderError::Usage(format!(
+            "resolution {width}x{height} has no pixels"
+        )));
+    }
+    let params = PictParams {
+        width,
+        height,
+        ps: args.ps,
+        pt: args.pt,
+    };
+    let rays = FrameRays {
+        renderer: &renderer,
+        view: &view,
+        width,
+        height,
+        jitter: args.pj,
+        frame: 0,
+    };
+
+    let bars = pict::scanbars(&params);
+    let pb = progress_bar(args, bars.len() as u64);
+    let mut reporter = Reporter::new(args.report_interval);
+    let mut memo = pict::Memo::new();
+    let mut img = Image::new(width as usize, height as usize);
+    let mut above = None;
+    let mut counts = crate::raytrace::RayCounts::default();
+    let mut nonfinite = 0;
+    for b in 0..bars.len() {
+        let out = pict::render_bars(&params, b..b + 1, above.as_ref(), &rays, &mut memo);
+        nonfinite += out.paste(&mut img);
+        above = Some(out.bottom);
+        counts.merge(&take_counts());
+        pb.inc(1);
+        reporter.maybe_report(counts.total(), (b + 1) as f64 / bars.len() as f64);
+    }
+    pb.finish_and_clear();
+    reporter.finish(counts.total());
+    if nonfinite > 0 {
+        eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
+    }
+
+    let header = vec![
+        format!("VIEW= {view}"),
+        format!("PIXASPECT={}", args.pixel_aspect),
+    ];
+    match args.output.as_deref() {
+        None => image::write_hdr(&mut std::io::stdout().lock(), &img, &header)?,
+        Some(p) if p == Path::new("-") => {
+            image::write_hdr(&mut std::io::stdout().lock(), &img, &header)?
+        }
+        Some(p) => image::write_by_extension(p, &img, &header, exposure)?,
+    }
+    if let Some(path) = &args.stats {
+        let stats = RenderStats::new(
+            &counts,
+            start.elapsed().as_secs_f64(),
+            (width, height),
+            nonfinite,
+        );
+        let json = serde_json::to_string_pretty(&stats).expect("stats serialise");
+        std::fs::write(path, json + "\n").map_err(|source| RenderError::Stats {
+            path: path.display().to_string(),
+            source,
+        })?;
+    }
+    Ok(())
+}

@@ -1,0 +1,151 @@
+//! End-to-end tests of the `render` binary: what a user types and sees.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn render(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run render")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+const CORNELL: &[&str] = &[
+    "scenes/cornell/cornell.rad",
+    "-vf",
+    "scenes/cornell/front.vf",
+];
+
+#[test]
+fn help_names_every_option_with_its_radiance_meaning() {
+    let o = render(&["--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    for word in [
+        "rpict -x",
+        "rpict -y",
+        "rpict -pa",
+        "rpict -ps",
+        "rpict -pt",
+        "rpict -pj",
+        "rpict -t",
+        "-vf",
+        "-vp",
+        "-vd",
+        "-vu",
+        "-vh",
+        "-vv",
+        "-vo",
+        "-va",
+        "-vs",
+        "-vl",
+        "-vtv",
+        "--stats",
+        "--skip-unsupported",
+    ] {
+        assert!(
+            help.contains(word),
+            "--help does not mention {word}:\n{help}"
+        );
+    }
+}
+
+#[test]
+fn renders_hdr_to_stdout_like_rpict() {
+    let mut args = CORNELL.to_vec();
+    args.extend(["-x", "32", "-y", "32"]);
+    let o = render(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout[..200.min(o.stdout.len())]).into_owned();
+    assert!(text.starts_with("#?RADIANCE\n"), "{text}");
+    assert!(text.contains("FORMAT=32-bit_rle_rgbe"));
+    assert!(text.contains("-Y 32 +X 32"));
+}
+
+#[test]
+fn output_format_follows_extension_and_stats_have_their_keys() {
+    for ext in ["hdr", "exr", "png"] {
+        let out = tmp(&format!("cornell.{ext}"));
+        let stats = tmp(&format!("cornell-{ext}.json"));
+        let mut args = CORNELL.to_vec();
+        let (o, s) = (out.to_str().unwrap(), stats.to_str().unwrap());
+        args.extend(["-x", "48", "-y", "48", "-o", o, "--stats", s]);
+        let r = render(&args);
+        assert!(r.status.success(), "{}", stderr(&r));
+        assert!(std::fs::metadata(&out).unwrap().len() > 100);
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+        let primary = json["rays"]["primary"].as_u64().unwrap();
+        assert!(primary > 0 && primary <= 48 * 48, "primary {primary}");
+        assert!(json["rays"]["total"].as_u64().unwrap() >= primary);
+        assert!(json["intersections"].as_u64().unwrap() > 0);
+        assert!(json["wall_s"].as_f64().unwrap() > 0.0);
+        assert!(json["cpu_s"].as_f64().unwrap() >= 0.0);
+    }
+}
+
+#[test]
+fn ps_1_traces_every_pixel_once() {
+    let stats = tmp("ps1.json");
+    let out = tmp("ps1.hdr");
+    let mut args = CORNELL.to_vec();
+    args.extend([
+        "-x",
+        "40",
+        "-y",
+        "40",
+        "-ps",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    args.extend(["--stats", stats.to_str().unwrap()]);
+    let r = render(&args);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+    assert_eq!(json["rays"]["primary"].as_u64().unwrap(), 40 * 40);
+}
+
+#[test]
+fn a_missing_scene_file_is_a_clear_error() {
+    let r = render(&["no/such/scene.rad", "-x", "8", "-y", "8", "-o", "-"]);
+    assert_eq!(r.status.code(), Some(1));
+    let e = stderr(&r);
+    assert!(e.starts_with("render: "), "{e}");
+    assert!(e.contains("no/such/scene.rad"), "{e}");
+}
+
+#[test]
+fn a_bad_view_option_is_a_clear_error() {
+    let r = render(&["scenes/cornell/cornell.rad", "-vp", "1", "2"]);
+    assert_ne!(r.status.code(), Some(0));
+    assert!(stderr(&r).starts_with("render: "), "{}", stderr(&r));
+}
+
+#[test]
+fn an_undefined_modifier_names_file_line_type_and_identifier() {
+    let scene = tmp("room.rad");
+    std::fs::write(
+        &scene,
+        "# a room\n\nwallpaint polygon floor\n0\n0\n9 0 0 0 1 0 0 0 1 0\n",
+    )
+    .unwrap();
+    let r = render(&[scene.to_str().unwrap(), "-x", "8", "-y", "8", "-o", "-"]);
+    assert_eq!(r.status.code(), Some(1));
+    let want = format!(
+        "render: {}:3:1: undefined modifier \"wallpaint\" for polygon \"floor\"\n",
+        scene.display()
+    );
+    assert_eq!(stderr(&r), want);
+}
