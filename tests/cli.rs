@@ -149,3 +149,54 @@ fn an_undefined_modifier_names_file_line_type_and_identifier() {
     );
     assert_eq!(stderr(&r), want);
 }
+
+#[test]
+fn compare_reports_figures_and_its_exit_status_follows_the_tolerances() {
+    let (a, b) = (tmp("cmp-a.hdr"), tmp("cmp-b.hdr"));
+    for (out, ps) in [(&a, "1"), (&b, "4")] {
+        let mut args = CORNELL.to_vec();
+        args.extend([
+            "-x",
+            "64",
+            "-y",
+            "64",
+            "-ps",
+            ps,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(render(&args).status.success());
+    }
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let same = render(&[
+        "compare", a, a, "--reduce", "32", "--rel", "0", "--rms", "0", "--max", "0",
+    ]);
+    assert_eq!(same.status.code(), Some(0), "{}", stderr(&same));
+    let text = String::from_utf8_lossy(&same.stdout).into_owned();
+    assert!(text.contains("pixels 1024\n"), "{text}");
+    assert!(text.contains("rel_rmse 0.000000\n"), "{text}");
+    let diff = tmp("cmp-diff.png");
+    let strict = render(&[
+        "compare",
+        b,
+        a,
+        "--rms",
+        "1e-9",
+        "--diff",
+        diff.to_str().unwrap(),
+    ]);
+    assert_eq!(strict.status.code(), Some(1));
+    assert!(
+        stderr(&strict).starts_with("render compare: relative RMSE "),
+        "{}",
+        stderr(&strict)
+    );
+    assert!(std::fs::metadata(&diff).unwrap().len() > 0);
+    let missing = render(&["compare", "no-such.hdr", a]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(
+        stderr(&missing).starts_with("render compare: no-such.hdr: "),
+        "{}",
+        stderr(&missing)
+    );
+}

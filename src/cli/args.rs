@@ -59,6 +59,9 @@ pub fn split_args(args: &[String]) -> SplitArgs {
 }
 
 const VIEW_HELP: &str = "\
+rpict's options of several letters are shown above as --pa, --ps, --pt, --pj;
+type them as rpict does (-pa, -ps, -pt, -pj) or in the long form.
+
 View options (rpict's, applied in the order given; later ones override):
   -vf FILE        read view options from a Radiance view file (VIEW= lines too)
   -vtv -vtl -vth -vta -vtc -vts

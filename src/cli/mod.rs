@@ -2,6 +2,7 @@
 //! scene files directly): options in rpict's spelling, output by extension.
 
 mod args;
+pub mod compare;
 mod run;
 mod stats;
 
@@ -18,6 +19,9 @@ pub fn main() -> i32 {
 
 /// Runs the command with the given arguments (`argv[0]` is the program).
 pub fn run_with(argv: &[String]) -> i32 {
+    if argv.get(1).map(String::as_str) == Some("compare") {
+        return compare::run(&argv[1..]);
+    }
     let split = split_args(argv.get(1..).unwrap_or(&[]));
     let mut clap_argv = vec![argv.first().cloned().unwrap_or_else(|| "render".into())];
     clap_argv.extend(split.rest);

@@ -110,23 +110,52 @@ fn lum(p: [f32; 3]) -> f64 {
     luminance(Color::new(p[0].into(), p[1].into(), p[2].into()))
 }
 
-/// Compares test picture `a` with reference `b`, both first box-reduced to
-/// fit in `n` x `n` when `reduce` is `Some(n)`. Pictures of different sizes
-/// are an error. When the reference is black (`M = 0`) the relative figures
-/// are 0 if the test is black too, infinite otherwise.
-pub fn compare(a: &Image, b: &Image, reduce: Option<u32>) -> Result<Comparison, ImageError> {
+/// Checks that the two pictures have one size and box-reduces both to fit
+/// in `n` x `n` when `reduce` is `Some(n)`.
+fn reduce_pair(a: &Image, b: &Image, reduce: Option<u32>) -> Result<(Image, Image), ImageError> {
     if (a.width, a.height) != (b.width, b.height) {
         return Err(ImageError::SizeMismatch(
             a.width, a.height, b.width, b.height,
         ));
     }
-    let (a, b) = match reduce {
+    Ok(match reduce {
         Some(n) => {
             let (w, h) = reduced_size(b.width, b.height, n as usize);
             (box_reduce(a, w, h), box_reduce(b, w, h))
         }
         None => (a.clone(), b.clone()),
-    };
+    })
+}
+
+/// The per-pixel relative error `r` of [`Comparison`] after the same
+/// reduction, row 0 at the top: what a false-colour difference image shows.
+pub fn relative_error_map(
+    a: &Image,
+    b: &Image,
+    reduce: Option<u32>,
+) -> Result<(usize, usize, Vec<f64>), ImageError> {
+    let (a, b) = reduce_pair(a, b, reduce)?;
+    let n = b.pixels.len().max(1) as f64;
+    let mean_ref = b.pixels.iter().map(|&q| lum(q)).sum::<f64>() / n;
+    let floor = (REL_FLOOR * mean_ref).max(f64::MIN_POSITIVE);
+    let map = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .map(|(&p, &q)| {
+            let (la, lb) = (lum(p), lum(q));
+            (la - lb).abs() / ((la + lb) / 2.0).max(floor)
+        })
+        .collect();
+    Ok((b.width, b.height, map))
+}
+
+/// Compares test picture `a` with reference `b`, both first box-reduced to
+/// fit in `n` x `n` when `reduce` is `Some(n)`. Pictures of different sizes
+/// are an error. When the reference is black (`M = 0`) the relative figures
+/// are 0 if the test is black too, infinite otherwise.
+pub fn compare(a: &Image, b: &Image, reduce: Option<u32>) -> Result<Comparison, ImageError> {
+    let (a, b) = reduce_pair(a, b, reduce)?;
     let n = b.pixels.len();
     let pairs = || {
         a.pixels
