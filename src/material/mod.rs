@@ -1,0 +1,304 @@
+//! Materials and shading (Radiance's m_*.c: normal.c for plastic, metal
+//! and trans, m_mirror.c, glass.c, dielectric.c, m_clip.c for antimatter,
+//! and `m_light()` of source.c for light, illum, glow and spotlight), plus
+//! the irradiance hack of raytrace.c (`-i`).
+//!
+//! Shading is generic over a [`Tracer`], which the renderer implements on
+//! top of its BVH; child rays, shadow rays and random numbers go through it,
+//! so the hot path is monomorphised and allocates nothing.
+
+mod args;
+mod glass;
+mod light;
+mod mirror;
+mod normal;
+mod options;
+mod ray;
+#[cfg(test)]
+pub(crate) mod testtracer;
+#[cfg(test)]
+mod tests;
+
+pub use light::{spot_out, spot_solid_angle};
+pub use options::RenderOptions;
+pub use ray::{ClipSet, RayState, RayType, MAXCLIP};
+
+use crate::color::Color;
+use crate::raytrace::Ray;
+use crate::scene::{PrimIndex, SceneDescription, SceneError};
+use crate::source::SourceSet;
+use glam::DVec3;
+
+/// Radiance's `FTINY`.
+pub(crate) const FTINY: f64 = 1e-6;
+
+/// A material, with its real arguments as Radiance reads them.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    /// `plastic`: `5 red green blue specularity roughness`; the specular
+    /// highlight is uncoloured.
+    Plastic { color: Color, spec: f64, rough: f64 },
+    /// `metal`: as plastic, the specular highlight takes the colour.
+    Metal { color: Color, spec: f64, rough: f64 },
+    /// `trans`: `7 red green blue specularity roughness transmissivity
+    /// transmitted_specular`.
+    Trans { color: Color, spec: f64, rough: f64, trans: f64, tspec: f64 },
+    /// `mirror`: `[1 alternate] 0 3 red green blue`; the alternate material
+    /// (`Some(None)` for void) shades rays other than source rays.
+    Mirror { color: Color, alternate: Option<Option<PrimIndex>> },
+    /// `glass`: `3 red green blue [refractive_index]`, a thin pane; the
+    /// colour is the transmissivity at normal incidence.
+    Glass { color: Color, rindex: f64 },
+    /// `dielectric`: `5 red green blue refractive_index hartmann`; the
+    /// colour is the transmission per unit length inside.
+    Dielectric { color: Color, rindex: f64, hartmann: f64 },
+    /// `light`: `3 red green blue` radiance.
+    Light { color: Color },
+    /// `illum`: `[1 alternate] 0 3 red green blue`: a source for direct
+    /// lighting that looks like its alternate material (or is invisible).
+    Illum { color: Color, alternate: Option<PrimIndex> },
+    /// `glow`: `4 red green blue max_radius`: a source only within the
+    /// radius (never if it is 0).
+    Glow { color: Color, radius: f64 },
+    /// `spotlight`: `7 red green blue angle x y z`: a light limited to a
+    /// cone of full angle `angle` degrees around `aim` (whose length is the
+    /// focal distance behind the surface).
+    Spotlight { color: Color, angle: f64, aim: DVec3 },
+    /// `antimatter`: `N mod1 mod2 ...`: surfaces with these modifiers are
+    /// invisible inside it; `shade_with` (the first, unless void) would
+    /// shade where the ray exits the clipped object.
+    Antimatter { modifiers: Vec<PrimIndex>, shade_with: Option<PrimIndex> },
+}
+
+impl Material {
+    /// Reads primitive `index` of `scene` as a material, with Radiance's
+    /// argument layout; `Ok(None)` for primitives that are not materials.
+    /// Names in string arguments resolve to the latest modifier of that name
+    /// defined before the primitive.
+    pub fn from_primitive(
+        scene: &SceneDescription,
+        index: PrimIndex,
+    ) -> Result<Option<Material>, SceneError> {
+        args::parse(scene, index)
+    }
+
+    /// True for light, illum, glow and spotlight (Radiance's `islight`).
+    pub fn is_light(&self) -> bool {
+        matches!(
+            self,
+            Material::Light { .. }
+                | Material::Illum { .. }
+                | Material::Glow { .. }
+                | Material::Spotlight { .. }
+        )
+    }
+
+    /// The emitted radiance of a light material.
+    pub fn emission(&self) -> Option<Color> {
+        match self {
+            Material::Light { color }
+            | Material::Illum { color, .. }
+            | Material::Glow { color, .. }
+            | Material::Spotlight { color, .. } => Some(*color),
+            _ => None,
+        }
+    }
+}
+
+/// Every material of a scene, indexed by [`PrimIndex`].
+#[derive(Clone, Debug, Default)]
+pub struct MaterialTable {
+    mats: Vec<Option<Material>>,
+}
+
+impl MaterialTable {
+    /// Reads every material of the scene; the first bad one is an error.
+    pub fn build(scene: &SceneDescription) -> Result<Self, SceneError> {
+        let mats = (0..scene.primitives.len())
+            .map(|i| Material::from_primitive(scene, i))
+            .collect::<Result<_, _>>()?;
+        Ok(MaterialTable { mats })
+    }
+
+    /// The material defined by primitive `index`, if it is one.
+    #[inline]
+    pub fn get(&self, index: PrimIndex) -> Option<&Material> {
+        self.mats.get(index).and_then(Option::as_ref)
+    }
+
+    /// The material of surface primitive `prim` (Radiance's
+    /// `findmaterial`): the first material along its modifier chain.
+    pub fn material_of(&self, scene: &SceneDescription, prim: PrimIndex) -> Option<PrimIndex> {
+        let mut m = scene.primitives.get(prim)?.modifier;
+        while let Some(i) = m {
+            if self.get(i).is_some() {
+                return Some(i);
+            }
+            m = scene.primitives.get(i)?.modifier;
+        }
+        None
+    }
+
+    /// A table from explicit entries (tests and tools).
+    pub fn from_vec(mats: Vec<Option<Material>>) -> Self {
+        MaterialTable { mats }
+    }
+}
+
+/// Where and how a ray hit a surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadeContext {
+    /// The hit point.
+    pub point: DVec3,
+    /// The surface normal as Radiance orients it (unit).
+    pub normal: DVec3,
+    /// The incoming ray's unit direction.
+    pub dir: DVec3,
+    /// True if the ray hit the back (`dir . normal > 0`).
+    pub back: bool,
+    /// The surface hit; child rays leave it.
+    pub surface: u32,
+    /// True for polygons and rings (Radiance's `isflat`).
+    pub flat: bool,
+    /// Distance along the ray to the hit (Radiance's `rot`).
+    pub dist: f64,
+    /// The ray's bookkeeping.
+    pub state: RayState,
+}
+
+impl ShadeContext {
+    /// Radiance's `rod`: cosine between the reversed ray and the normal.
+    #[inline]
+    pub fn rod(&self) -> f64 {
+        -self.dir.dot(self.normal)
+    }
+}
+
+/// What shading reads besides the hit: materials, sources and options.
+#[derive(Clone, Copy)]
+pub struct ShadeEnv<'a> {
+    pub materials: &'a MaterialTable,
+    pub sources: &'a SourceSet,
+    pub opts: &'a RenderOptions,
+}
+
+/// The renderer's side of shading: it traces the rays materials spawn.
+pub trait Tracer {
+    /// Traces child ray `ray` leaving surface `leaving` and returns the
+    /// radiance it brings back (before the caller's coefficient), including
+    /// extinction by `state.extinction` over the distance travelled.
+    fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color;
+    /// The transmittance (0 blocked, 1 clear) of the path from `ray.org`
+    /// along `ray.dir` to light source `state.source`, at most `tmax` away
+    /// (infinite for distant sources); the source's own surface does not
+    /// block. Surfaces in between are passed with [`shadow_pass`].
+    fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color;
+    /// A uniform number in [0, 1) for dimension `dim` of the current path
+    /// (a pure function of pixel, sample, path and `dim`).
+    fn random(&mut self, dim: u32) -> f64;
+}
+
+/// Spawns and traces a child ray (Radiance's `rayorigin()` + `rayvalue()`),
+/// returning its radiance times its coefficient; zero if the ray is not
+/// traced because of `-lr`/`-lw`. `dim` numbers the roulette's draw.
+pub(crate) fn child<T: Tracer>(
+    ctx: &ShadeContext,
+    env: &ShadeEnv,
+    tracer: &mut T,
+    rt: RayType,
+    coef: Color,
+    dir: DVec3,
+    dim: u32,
+) -> Color {
+    child_in(ctx, env, tracer, (rt, coef, dir, dim), |_| ())
+}
+
+/// As [`child`], with `adjust` changing the child's bookkeeping (its
+/// medium or clip set) after it is spawned.
+pub(crate) fn child_in<T: Tracer>(
+    ctx: &ShadeContext,
+    env: &ShadeEnv,
+    tracer: &mut T,
+    (rt, coef, dir, dim): (RayType, Color, DVec3, u32),
+    adjust: impl FnOnce(&mut RayState),
+) -> Color {
+    let rand = if env.opts.lr <= 0 { tracer.random(dim) } else { 0.0 };
+    match ctx.state.spawn(rt, coef, ctx.dist, env.opts, rand) {
+        Some((mut state, coef)) => {
+            adjust(&mut state);
+            let ray = Ray::new(ctx.point, dir);
+            tracer.trace(&ray, Some(ctx.surface), &state) * coef
+        }
+        None => Color::ZERO,
+    }
+}
+
+/// Radiance's `raytrans()`: the ray goes on unchanged through the surface.
+pub fn transfer<T: Tracer>(ctx: &ShadeContext, env: &ShadeEnv, tracer: &mut T) -> Color {
+    child(ctx, env, tracer, RayType::TRANS, Color::ONE, ctx.dir, 0)
+}
+
+/// The radiance leaving the hit of `ctx` toward the ray's origin, for a
+/// surface made of `mat`. The caller checks antimatter first: a surface
+/// whose modifier is in `ctx.state.clip` is not shaded but [`transfer`]red.
+pub fn shade<T: Tracer>(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv, tracer: &mut T) -> Color {
+    let irrad = env.opts.irradiance
+        && !ctx.state.ctype.has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)));
+    if irrad && !mat.is_light() && !matches!(mat, Material::Antimatter { .. }) {
+        return match mat {
+            Material::Trans { .. } | Material::Glass { .. } | Material::Dielectric { .. } => {
+                transfer(ctx, env, tracer)
+            }
+            _ => normal::shade_normal(&normal::LAMBERTIAN, ctx, env, tracer),
+        };
+    }
+    match mat {
+        Material::Plastic { .. } | Material::Metal { .. } | Material::Trans { .. } => {
+            normal::shade_normal(mat, ctx, env, tracer)
+        }
+        Material::Mirror { .. } => mirror::shade_mirror(mat, ctx, env, tracer),
+        Material::Glass { .. } => glass::shade_glass(mat, ctx, env, tracer),
+        Material::Dielectric { .. } => glass::shade_dielectric(mat, ctx, env, tracer),
+        Material::Antimatter { .. } => mirror::shade_antimatter(mat, ctx, env, tracer),
+        _ => light::shade_light(mat, ctx, env, tracer),
+    }
+}
+
+/// What a shadow ray does at a surface between it and its source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ShadowPass {
+    /// The surface blocks the source.
+    Blocked,
+    /// The shadow ray goes on from the hit point in direction `dir`, its
+    /// transmittance multiplied by `factor`, with the new bookkeeping.
+    Through { factor: Color, dir: DVec3, state: RayState },
+}
+
+/// How a shadow ray passes the surface of `ctx` made of `mat` (the SHADOW
+/// branches of Radiance's material routines): opaque materials block;
+/// trans (zero roughness), glass and dielectric transmit; antimatter and
+/// back faces under `-bv-` let it through; an illum that is not the
+/// aimed-at source passes to its alternate material.
+pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> ShadowPass {
+    match mat {
+        Material::Trans { .. } => normal::shadow_trans(mat, ctx, env),
+        Material::Glass { .. } => glass::shadow_glass(mat, ctx, env),
+        Material::Dielectric { .. } => glass::shadow_dielectric(mat, ctx),
+        Material::Antimatter { modifiers, .. } => ShadowPass::Through {
+            factor: Color::ONE,
+            dir: ctx.dir,
+            state: mirror::clip_state(modifiers, ctx),
+        },
+        Material::Illum { alternate, .. } => match alternate.and_then(|a| env.materials.get(a)) {
+            Some(alt) if !alt.is_light() => shadow_pass(alt, ctx, env),
+            Some(_) => ShadowPass::Blocked,
+            None => ShadowPass::Through { factor: Color::ONE, dir: ctx.dir, state: ctx.state },
+        },
+        Material::Plastic { .. } | Material::Metal { .. } | Material::Mirror { .. }
+            if ctx.back && !env.opts.bv =>
+        {
+            ShadowPass::Through { factor: Color::ONE, dir: ctx.dir, state: ctx.state }
+        }
+        _ => ShadowPass::Blocked,
+    }
+}

@@ -1,0 +1,205 @@
+//! Material tests: argument errors, white furnace, Fresnel, glass, mirror.
+
+use super::testtracer::{prim, Shape, TestTracer};
+use super::*;
+use crate::scene::SceneDescription;
+use crate::source::SourceSet;
+
+fn err(ptype: &str, sargs: &[&str], rargs: &[f64]) -> String {
+    let mut s = SceneDescription::default();
+    let i = prim(&mut s, None, ptype, "x", sargs, rargs);
+    Material::from_primitive(&s, i).unwrap_err().to_string()
+}
+
+#[test]
+fn bad_arguments_exact_text() {
+    assert_eq!(
+        err("plastic", &[], &[1.0, 1.0, 1.0, 0.0]),
+        "test.rad:1:1: bad arguments for plastic \"x\": expected 5 real arguments \
+         (red green blue specularity roughness), got 4"
+    );
+    assert_eq!(
+        err("glass", &[], &[1.0, 1.0]),
+        "test.rad:1:1: bad arguments for glass \"x\": expected 3 or 4 real arguments \
+         (red green blue [refractive_index]), got 2"
+    );
+    assert_eq!(
+        err("metal", &["a"], &[1.0; 5]),
+        "test.rad:1:1: bad arguments for metal \"x\": expected 0 string arguments, got 1"
+    );
+    assert_eq!(
+        err("trans", &[], &[0.5, 0.5, 0.5, 0.0, 0.0, 1.5, 0.0]),
+        "test.rad:1:1: bad arguments for trans \"x\": transmissivity 1.5 is outside [0, 1]"
+    );
+    assert_eq!(
+        err("spotlight", &[], &[1.0, 1.0, 1.0, 0.0, 0.0, 0.0, -1.0]),
+        "test.rad:1:1: bad arguments for spotlight \"x\": cone angle 0 is not positive"
+    );
+    assert_eq!(
+        err("illum", &["nothere"], &[1.0; 3]),
+        "test.rad:1:1: bad arguments for illum \"x\": undefined alternate material \"nothere\""
+    );
+    assert_eq!(
+        err("antimatter", &[], &[]),
+        "test.rad:1:1: bad arguments for antimatter \"x\": expected at least 1 string arguments, got 0"
+    );
+}
+
+#[test]
+fn parses_layouts_and_resolves_names() {
+    let mut s = SceneDescription::default();
+    let p = prim(&mut s, None, "plastic", "wall", &[], &[0.5, 0.6, 0.7, 0.05, 0.1]);
+    let g = prim(&mut s, None, "glass", "pane", &[], &[0.9, 0.9, 0.9]);
+    let i = prim(&mut s, None, "illum", "win", &["pane"], &[1.0, 2.0, 3.0]);
+    let a = prim(&mut s, None, "antimatter", "hole", &["void", "wall", "wall"], &[]);
+    let t = MaterialTable::build(&s).unwrap();
+    assert_eq!(
+        t.get(p),
+        Some(&Material::Plastic { color: Color::new(0.5, 0.6, 0.7), spec: 0.05, rough: 0.1 })
+    );
+    assert_eq!(t.get(g), Some(&Material::Glass { color: Color::splat(0.9), rindex: 1.52 }));
+    assert_eq!(t.get(i), Some(&Material::Illum { color: Color::new(1.0, 2.0, 3.0), alternate: Some(g) }));
+    assert_eq!(t.get(a), Some(&Material::Antimatter { modifiers: vec![p], shade_with: None }));
+    let poly = prim(&mut s, Some(i), "polygon", "w", &[], &[0.0; 9]);
+    assert_eq!(t.material_of(&s, poly), Some(i));
+}
+
+/// Shades a ray hitting the plane z = 0 from direction `dir` with material
+/// `m` under uniform incident radiance 1 (background and `-av`).
+fn furnace(m: Material, dir: DVec3, opts: &RenderOptions) -> Color {
+    let mats = MaterialTable::from_vec(vec![Some(m)]);
+    let sources = SourceSet::default();
+    let env = ShadeEnv { materials: &mats, sources: &sources, opts };
+    let shapes = vec![(Shape::Disc { c: DVec3::ZERO, n: DVec3::Z, r: f64::INFINITY }, 0)];
+    let mut tr = TestTracer::new(env, shapes);
+    tr.background = |_| Color::ONE;
+    let n = 400;
+    let mut sum = Color::ZERO;
+    for k in 0..n {
+        tr.key = crate::random::RandomKey::pixel(0, k, 0, 0);
+        sum += tr.trace(&Ray::new(-dir * 2.0, dir), None, &RayState::primary());
+    }
+    sum / f64::from(n)
+}
+
+#[test]
+fn white_furnace_no_material_creates_energy() {
+    let opts = RenderOptions { av: Color::ONE, ..Default::default() };
+    let w = Color::ONE;
+    let mats = [
+        Material::Plastic { color: w, spec: 0.0, rough: 0.0 },
+        Material::Plastic { color: w, spec: 0.05, rough: 0.0 },
+        Material::Plastic { color: w, spec: 0.1, rough: 0.2 },
+        Material::Metal { color: w, spec: 0.9, rough: 0.0 },
+        Material::Metal { color: w, spec: 0.9, rough: 0.3 },
+        Material::Trans { color: w, spec: 0.05, rough: 0.0, trans: 0.6, tspec: 0.5 },
+        Material::Trans { color: w, spec: 0.05, rough: 0.2, trans: 0.6, tspec: 0.5 },
+        Material::Mirror { color: w, alternate: None },
+        Material::Glass { color: w, rindex: 1.52 },
+        Material::Dielectric { color: w, rindex: 1.0, hartmann: 0.0 },
+        Material::Dielectric { color: w, rindex: 1.5, hartmann: 0.0 },
+    ];
+    for m in mats {
+        for dir in [DVec3::new(0.0, 0.0, -1.0), DVec3::new(0.8, 0.0, -0.6), DVec3::new(0.0, 0.99, -0.141)] {
+            for back in [false, true] {
+                // Leaving a dense dielectric multiplies radiance by n^2
+                // (the solid angle widens): flux, not radiance, is kept.
+                if back && matches!(m, Material::Dielectric { rindex, .. } if rindex != 1.0) {
+                    continue;
+                }
+                let d = if back { dir * DVec3::new(1.0, 1.0, -1.0) } else { dir }.normalize();
+                let c = furnace(m.clone(), d, &opts);
+                assert!(c.max_element() <= 1.0 + 1e-3, "{m:?} {d} gives {c}");
+                assert!(c.min_element() >= 0.0, "{m:?} {d} gives {c}");
+            }
+        }
+    }
+    // Lossless ones return all of it.
+    let c = furnace(Material::Mirror { color: w, alternate: None }, -DVec3::Z, &opts);
+    assert!((c - w).abs().max_element() < 1e-9);
+    let c = furnace(Material::Plastic { color: w, spec: 0.1, rough: 0.2 }, -DVec3::Z, &opts);
+    assert!((c - w).abs().max_element() < 1e-9, "{c}");
+}
+
+/// Fresnel reflectance of an interface for both polarisations.
+fn fresnel(cos1: f64, n1: f64, n2: f64) -> (f64, f64) {
+    let sin2 = n1 / n2 * (1.0 - cos1 * cos1).sqrt();
+    let cos2 = (1.0 - sin2 * sin2).sqrt();
+    let rs = ((n1 * cos1 - n2 * cos2) / (n1 * cos1 + n2 * cos2)).powi(2);
+    let rp = ((n1 * cos2 - n2 * cos1) / (n1 * cos2 + n2 * cos1)).powi(2);
+    (rs, rp)
+}
+
+#[test]
+fn dielectric_slab_transmits_as_fresnel() {
+    // A slab of index 1.5 between z = 0 and z = -1; light only from below.
+    let mats = MaterialTable::from_vec(vec![Some(Material::Dielectric {
+        color: Color::ONE,
+        rindex: 1.5,
+        hartmann: 0.0,
+    })]);
+    let sources = SourceSet::default();
+    // A low -lw keeps the weak internal reflections (the default 1e-3
+    // stops the second one at normal incidence, as in Radiance).
+    let opts = RenderOptions { lw: 1e-7, ..Default::default() };
+    let env = ShadeEnv { materials: &mats, sources: &sources, opts: &opts };
+    let shapes = vec![
+        (Shape::Disc { c: DVec3::ZERO, n: DVec3::Z, r: f64::INFINITY }, 0),
+        (Shape::Disc { c: -DVec3::Z, n: -DVec3::Z, r: f64::INFINITY }, 0),
+    ];
+    let mut tr = TestTracer::new(env, shapes);
+    tr.background = |d| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
+    for deg in [0.0f64, 30.0, 45.0, 60.0, 75.0] {
+        let (s, c) = deg.to_radians().sin_cos();
+        let dir = DVec3::new(s, 0.0, -c);
+        let got = tr.trace(&Ray::new(-dir, dir), None, &RayState::primary()).x;
+        // Incoherent multiple reflections in a slab, with Radiance's
+        // unpolarised reflectance R at each interface: T = (1 - R) / (1 + R).
+        let (rs, rp) = fresnel(c, 1.0, 1.5);
+        let r = 0.5 * (rs + rp);
+        let model = (1.0 - r) / (1.0 + r);
+        // (-lr 7 cuts the series after a few internal reflections.)
+        assert!((got - model).abs() < 1e-4 * model, "{deg} deg: {got} vs {model}");
+        // Per polarisation (exact for unpolarised light), which Radiance's
+        // model follows within 1% up to 45 degrees.
+        let exact = 0.5 * ((1.0 - rs) / (1.0 + rs) + (1.0 - rp) / (1.0 + rp));
+        if deg <= 45.0 {
+            assert!((got - exact).abs() / exact < 0.01, "{deg} deg: {got} vs {exact}");
+        }
+    }
+    // One interface: the refracted fraction is Fresnel's 1 - R, and the
+    // radiance inside is divided by n^2 (the solid angle narrows).
+    tr.shapes.truncate(1);
+    for deg in [0.0f64, 30.0, 60.0, 80.0] {
+        let (s, c) = deg.to_radians().sin_cos();
+        let dir = DVec3::new(s, 0.0, -c);
+        let got = tr.trace(&Ray::new(-dir, dir), None, &RayState::primary()).x * 2.25;
+        let (rs, rp) = fresnel(c, 1.0, 1.5);
+        let want = 1.0 - 0.5 * (rs + rp);
+        assert!((got - want).abs() < 1e-9, "{deg} deg: {got} vs {want}");
+    }
+}
+
+#[test]
+fn glass_pane_matches_radiance_formula() {
+    let tn = 0.96;
+    let mats = MaterialTable::from_vec(vec![Some(Material::Glass { color: Color::splat(tn), rindex: 1.52 })]);
+    let sources = SourceSet::default();
+    let opts = RenderOptions::default();
+    let env = ShadeEnv { materials: &mats, sources: &sources, opts: &opts };
+    let shapes = vec![(Shape::Disc { c: DVec3::ZERO, n: DVec3::Z, r: f64::INFINITY }, 0)];
+    let mut tr = TestTracer::new(env, shapes);
+    tr.background = |d| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
+    let got = tr.trace(&Ray::new(DVec3::Z, -DVec3::Z), None, &RayState::primary()).x;
+    // Normal incidence: r = ((n-1)/(n+1))^2, T = (1-r)^2 tn / (1 - r^2 tn^2).
+    let r = ((1.52f64 - 1.0) / 2.52).powi(2);
+    let want = (1.0 - r).powi(2) * tn / (1.0 - r * r * tn * tn);
+    assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+    // Radiance's documented inverse gives back the transmissivity, and 0.96
+    // is its "88% transmittance" glass.
+    let back = ((0.840_252_843_5 + 0.007_252_223_9 * got * got).sqrt() - 0.916_653_066_1)
+        / 0.003_626_111_9
+        / got;
+    assert!((back - tn).abs() < 1e-3, "{back}");
+    assert!((got - 0.88).abs() < 0.005);
+}

@@ -1,0 +1,121 @@
+//! Direct lighting (Radiance's source.c `direct()`): every source sample's
+//! potential contribution is computed, sorted by brightness, and shadow
+//! rays are sent for the brightest until the untested rest is below the
+//! `-dt` threshold (relative to the ray's value and weight) with the
+//! certainty `-dc`; the untested rest is added scaled by the hit rate of
+//! the tested ones.
+//!
+//! Radiance keeps each source's hit rate across all rays; that depends on
+//! the order rays are traced in, so here the hit rate is that of this
+//! call's tested samples (Radiance's own prior is 50%): the result is a
+//! pure function of the ray.
+
+use super::{sample::for_each_sample, shape::aim};
+use crate::color::{bright, Color};
+use crate::material::{ShadeContext, ShadeEnv, Tracer};
+use crate::raytrace::Ray;
+use glam::DVec3;
+use std::cell::RefCell;
+
+/// Shadow tests always done, whatever the threshold (`MINSHADCNT`).
+const MINSHADCNT: usize = 2;
+const FTINY: f64 = 1e-6;
+
+/// One potential contribution (Radiance's `CONTRIB`).
+#[derive(Clone, Copy, Debug)]
+struct Contrib {
+    source: usize,
+    dir: DVec3,
+    dist: f64,
+    val: Color,
+    brt: f64,
+    tail: f64,
+}
+
+thread_local! {
+    /// Reused between calls, so direct lighting allocates nothing once warm.
+    static CONTRIBS: RefCell<Vec<Contrib>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The direct contribution at the hit of `ctx`: `coef(dir, omega)` is the
+/// material's coefficient for a source of solid angle `omega` in unit
+/// direction `dir`; `accum` is the ray's value so far (for `-dt`).
+pub fn direct<T: Tracer>(
+    ctx: &ShadeContext,
+    accum: Color,
+    env: &ShadeEnv,
+    tracer: &mut T,
+    mut coef: impl FnMut(DVec3, f64) -> Color,
+) -> Color {
+    if env.sources.is_empty() {
+        return Color::ZERO;
+    }
+    let mut list = CONTRIBS.with(|c| std::mem::take(&mut *c.borrow_mut()));
+    list.clear();
+    for (sn, src) in env.sources.sources.iter().enumerate() {
+        let mut rand = |dim| tracer.random(dim);
+        for_each_sample(src, sn, ctx.point, ctx.state.weight, env.opts, &mut rand, |s| {
+            let c = coef(s.dir, s.dom);
+            if c.max_element() <= 0.0 {
+                return;
+            }
+            let Some(dist) = aim(src, ctx.point, s.dir) else { return };
+            let val = c * src.emission;
+            let brt = bright(val);
+            if brt > 0.0 {
+                list.push(Contrib { source: sn, dir: s.dir, dist, val, brt, tail: 0.0 });
+            }
+        });
+    }
+    let total = test_shadows(&mut list, ctx, accum, env, tracer);
+    CONTRIBS.with(|c| *c.borrow_mut() = list);
+    total
+}
+
+/// Sorts the contributions, shadow tests the significant ones and adds
+/// the rest at the tested hit rate.
+fn test_shadows<T: Tracer>(
+    list: &mut [Contrib],
+    ctx: &ShadeContext,
+    accum: Color,
+    env: &ShadeEnv,
+    tracer: &mut T,
+) -> Color {
+    list.sort_unstable_by(|a, b| b.brt.total_cmp(&a.brt).then(a.source.cmp(&b.source)));
+    let n = list.len();
+    let mut tail = 0.0;
+    for c in list.iter_mut().rev() {
+        tail += c.brt;
+        c.tail = tail;
+    }
+    let nshadcheck = ((n as f64).powf(env.opts.dc) + 0.5) as usize;
+    let thresh = env.opts.dt / ctx.state.weight;
+    let (mut total, mut nhits, mut sn) = (Color::ZERO, 0usize, 0usize);
+    while sn < n {
+        let rest = if sn + nshadcheck >= n {
+            list[sn].tail
+        } else {
+            list[sn].tail - list[sn + nshadcheck].tail
+        };
+        if sn >= MINSHADCNT && rest < thresh * bright(accum + total) {
+            break;
+        }
+        let c = list[sn];
+        sn += 1;
+        let state = ctx.state.shadow(c.source);
+        let ray = Ray::new(ctx.point, c.dir);
+        let t = tracer.shadow(&ray, Some(ctx.surface), c.dist, &state);
+        if bright(t * env.sources.sources[c.source].emission) <= FTINY {
+            continue;
+        }
+        total += c.val * t;
+        nhits += 1;
+    }
+    if sn < n {
+        let prob = if sn > 0 { nhits as f64 / sn as f64 } else { 0.25 };
+        for c in &list[sn..] {
+            total += c.val * prob.min(1.0);
+        }
+    }
+    total
+}

@@ -1,0 +1,223 @@
+//! Setting up each kind of source from its primitive's real arguments
+//! (Radiance's srcsupp.c: `ssetsrc`, `sphsetsrc`, `fsetsrc`, `rsetsrc`,
+//! `makespot`), and the ray-to-source intersection used to aim samples
+//! (srcvalue's test that a sample really reaches the source).
+
+use super::{LightSource, SourceShape, Spot};
+use crate::material::Material;
+use crate::scene::{PrimIndex, SceneDescription, SceneError, SceneErrorKind};
+use glam::DVec3;
+use std::f64::consts::PI;
+
+const FTINY: f64 = 1e-6;
+
+fn bad(scene: &SceneDescription, prim: PrimIndex, reason: &str) -> SceneError {
+    let p = &scene.primitives[prim];
+    SceneError::new(
+        p.span.clone(),
+        SceneErrorKind::BadArguments {
+            ptype: p.ptype.clone(),
+            name: p.name.clone(),
+            reason: reason.to_string(),
+        },
+    )
+}
+
+/// Radiance's `getperpendicular` (deterministic): a unit vector normal to `n`.
+fn perpendicular(n: DVec3) -> DVec3 {
+    let a = n.abs();
+    let axis = if a.x <= a.y && a.x <= a.z {
+        DVec3::X
+    } else if a.y <= a.z {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    };
+    n.cross(axis).normalize()
+}
+
+/// Radiance's `setflatss`: a square of area `ss2` about the normal.
+fn flat_ss(snorm: DVec3, ss2: f64) -> [DVec3; 3] {
+    let u = perpendicular(snorm) * (0.5 * ss2.sqrt());
+    [u, snorm.cross(u), DVec3::ZERO]
+}
+
+/// A light source for surface `prim` with light material `mat`, or `None`
+/// if the material is no source here (not a light, black, or a glow of
+/// radius 0 on a local surface).
+pub(super) fn make_source(
+    scene: &SceneDescription,
+    surface: u32,
+    prim: PrimIndex,
+    material: PrimIndex,
+    mat: &Material,
+) -> Result<Option<LightSource>, SceneError> {
+    let Some(emission) = mat.emission() else { return Ok(None) };
+    if emission.max_element() <= FTINY {
+        return Ok(None);
+    }
+    let p = &scene.primitives[prim];
+    let r = &p.rargs;
+    let mut src = LightSource {
+        surface,
+        prim,
+        material,
+        shape: SourceShape::Distant,
+        sloc: DVec3::ZERO,
+        snorm: DVec3::ZERO,
+        ss: [DVec3::ZERO; 3],
+        ss2: 0.0,
+        srad: 0.0,
+        emission,
+        prox: None,
+        spot: None,
+        skip: false,
+    };
+    let glow = match *mat {
+        Material::Glow { radius, .. } => Some(radius),
+        _ => None,
+    };
+    if p.ptype != "source" && glow.is_some_and(|g| g <= FTINY) {
+        return Ok(None);
+    }
+    match p.ptype.as_str() {
+        "source" if r.len() == 4 => {
+            let d = DVec3::new(r[0], r[1], r[2]);
+            if d.length() == 0.0 {
+                return Err(bad(scene, prim, "zero direction"));
+            }
+            let theta = r[3].to_radians() / 2.0;
+            if theta <= FTINY {
+                return Err(bad(scene, prim, "zero size"));
+            }
+            src.sloc = d.normalize();
+            src.snorm = src.sloc;
+            src.ss2 = 2.0 * PI * (1.0 - theta.cos());
+            src.srad = (src.ss2 / PI).sqrt();
+            src.ss = flat_ss(src.snorm, src.ss2);
+        }
+        "sphere" if r.len() == 4 => {
+            if r[3] <= FTINY {
+                return Err(bad(scene, prim, "illegal source radius"));
+            }
+            src.shape = SourceShape::Sphere { center: DVec3::new(r[0], r[1], r[2]), radius: r[3] };
+            src.sloc = DVec3::new(r[0], r[1], r[2]);
+            src.srad = r[3];
+            src.ss2 = PI * r[3] * r[3];
+            let s = 0.7236 * r[3];
+            src.ss = [DVec3::X * s, DVec3::Y * s, DVec3::Z * s];
+        }
+        "ring" if r.len() == 8 => {
+            let axis = DVec3::new(r[3], r[4], r[5]);
+            if r[7] <= FTINY || axis.length() == 0.0 {
+                return Err(bad(scene, prim, "illegal source radius"));
+            }
+            if r[6] > 0.0 {
+                return Err(bad(scene, prim, "cannot hit source center"));
+            }
+            src.shape = SourceShape::Disc { radius: r[7] };
+            src.sloc = DVec3::new(r[0], r[1], r[2]);
+            src.snorm = axis.normalize();
+            src.srad = r[7];
+            src.ss2 = PI * r[7] * r[7];
+            src.ss = flat_ss(src.snorm, src.ss2);
+        }
+        "polygon" if r.len() >= 9 && r.len() % 3 == 0 => polygon(scene, prim, &mut src)?,
+        _ => return Err(bad(scene, prim, "illegal material: this surface cannot be a light source")),
+    }
+    if let Some(g) = glow {
+        src.prox = Some(g);
+        src.skip = src.is_distant();
+    }
+    if let Material::Spotlight { angle, aim, .. } = *mat {
+        let spot = Spot {
+            siz: crate::material::spot_solid_angle(angle),
+            aim: aim.normalize(),
+            flen: aim.length(),
+        };
+        if src.is_distant() {
+            return Err(bad(scene, prim, "distant source is a spotlight"));
+        }
+        src.spot = Some(spot);
+    }
+    Ok(Some(src))
+}
+
+/// Radiance's `fsetsrc`: centre, normal (Newell), area and sampling vectors.
+fn polygon(scene: &SceneDescription, prim: PrimIndex, src: &mut LightSource) -> Result<(), SceneError> {
+    let verts: Vec<DVec3> = scene.primitives[prim]
+        .rargs
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0], c[1], c[2]))
+        .collect();
+    let n = verts.len();
+    let mut nv = DVec3::ZERO;
+    for i in 0..n {
+        nv += verts[i].cross(verts[(i + 1) % n]);
+    }
+    let area = 0.5 * nv.length();
+    if area == 0.0 {
+        return Err(bad(scene, prim, "zero source area"));
+    }
+    src.snorm = nv.normalize();
+    src.sloc = verts.iter().sum::<DVec3>() / n as f64;
+    src.ss2 = area;
+    src.srad = verts.iter().map(|v| v.distance(src.sloc)).fold(0.0, f64::max);
+    src.ss = if n == 4 {
+        [(verts[1] - verts[0]) * 0.5, (verts[3] - verts[0]) * 0.5, DVec3::ZERO]
+    } else {
+        flat_ss(src.snorm, area)
+    };
+    src.shape = SourceShape::Polygon { verts };
+    Ok(())
+}
+
+/// Does the ray from `org` in unit direction `dir` reach the source's
+/// surface, and from its front? Returns the distance (infinite for
+/// distant sources).
+pub(super) fn aim(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
+    match &src.shape {
+        SourceShape::Distant => {
+            (2.0 * PI * (1.0 - src.sloc.dot(dir)) <= src.ss2 * (1.0 + 1e-9)).then_some(f64::INFINITY)
+        }
+        SourceShape::Sphere { center, radius } => {
+            let oc = *center - org;
+            let b = oc.dot(dir);
+            let disc = b * b - (oc.length_squared() - radius * radius);
+            if disc < 0.0 {
+                return None;
+            }
+            let t = b - disc.sqrt();
+            (t > 0.0).then_some(t)
+        }
+        SourceShape::Disc { radius } => {
+            let t = plane_hit(src, org, dir)?;
+            ((org + dir * t).distance_squared(src.sloc) <= radius * radius).then_some(t)
+        }
+        SourceShape::Polygon { verts } => {
+            let t = plane_hit(src, org, dir)?;
+            inside_polygon(verts, src.snorm, org + dir * t).then_some(t)
+        }
+    }
+}
+
+/// Distance to a flat source's plane, hit from the front only.
+fn plane_hit(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
+    let den = dir.dot(src.snorm);
+    if den >= -FTINY {
+        return None;
+    }
+    let t = (src.sloc - org).dot(src.snorm) / den;
+    (t > 0.0).then_some(t)
+}
+
+/// Point-in-polygon by winding number in the polygon's plane.
+fn inside_polygon(verts: &[DVec3], n: DVec3, p: DVec3) -> bool {
+    let mut winding = 0.0;
+    for i in 0..verts.len() {
+        let a = verts[i] - p;
+        let b = verts[(i + 1) % verts.len()] - p;
+        winding += a.cross(b).dot(n).atan2(a.dot(b));
+    }
+    winding.abs() > PI
+}
