@@ -39,7 +39,10 @@ fn counts(
             (a, usize::MAX) => format!("at least {a}"),
             (a, b) => format!("{a} to {b}"),
         };
-        return Err(bad(p, format!("expected {want} string arguments, got {ns}")));
+        return Err(bad(
+            p,
+            format!("expected {want} string arguments, got {ns}"),
+        ));
     }
     if !p.iargs.is_empty() {
         let n = p.iargs.len();
@@ -52,7 +55,10 @@ fn counts(
         } else {
             format!("{} or {}", reals.0, reals.1)
         };
-        return Err(bad(p, format!("expected {want} real arguments ({layout}), got {nr}")));
+        return Err(bad(
+            p,
+            format!("expected {want} real arguments ({layout}), got {nr}"),
+        ));
     }
     Ok(())
 }
@@ -81,7 +87,10 @@ fn rgb(r: &[f64]) -> Color {
 }
 
 /// Reads primitive `index` as a material; `Ok(None)` if it is not one.
-pub(super) fn parse(scene: &SceneDescription, index: PrimIndex) -> Result<Option<Material>, SceneError> {
+pub(super) fn parse(
+    scene: &SceneDescription,
+    index: PrimIndex,
+) -> Result<Option<Material>, SceneError> {
     let p = &scene.primitives[index];
     let r = &p.rargs;
     let m = match p.ptype.as_str() {
@@ -116,15 +125,26 @@ pub(super) fn parse(scene: &SceneDescription, index: PrimIndex) -> Result<Option
                 Some(s) => Some(lastmod(scene, index, s, "alternate material")?),
                 None => None,
             };
-            Material::Mirror { color: rgb(r), alternate }
+            Material::Mirror {
+                color: rgb(r),
+                alternate,
+            }
         }
         "glass" => {
             counts(p, (0, 0), (3, 4), "red green blue [refractive_index]")?;
             let rindex = r.get(3).copied().unwrap_or(super::glass::RINDEX);
-            Material::Glass { color: rgb(r), rindex }
+            Material::Glass {
+                color: rgb(r),
+                rindex,
+            }
         }
         "dielectric" => {
-            counts(p, (0, 0), (5, 5), "red green blue refractive_index hartmann_constant")?;
+            counts(
+                p,
+                (0, 0),
+                (5, 5),
+                "red green blue refractive_index hartmann_constant",
+            )?;
             Material::Dielectric {
                 color: rgb(r),
                 rindex: r[3],
@@ -141,11 +161,17 @@ pub(super) fn parse(scene: &SceneDescription, index: PrimIndex) -> Result<Option
                 Some(s) => lastmod(scene, index, s, "alternate material")?,
                 None => None,
             };
-            Material::Illum { color: rgb(r), alternate }
+            Material::Illum {
+                color: rgb(r),
+                alternate,
+            }
         }
         "glow" => {
             counts(p, (0, 0), (4, 4), "red green blue max_radius")?;
-            Material::Glow { color: rgb(r), radius: r[3] }
+            Material::Glow {
+                color: rgb(r),
+                radius: r[3],
+            }
         }
         "spotlight" => {
             counts(p, (0, 0), (7, 7), "red green blue angle x_dir y_dir z_dir")?;
@@ -156,7 +182,11 @@ pub(super) fn parse(scene: &SceneDescription, index: PrimIndex) -> Result<Option
             if aim.length() == 0.0 {
                 return Err(bad(p, "zero focus vector".into()));
             }
-            Material::Spotlight { color: rgb(r), angle: r[3], aim }
+            Material::Spotlight {
+                color: rgb(r),
+                angle: r[3],
+                aim,
+            }
         }
         "antimatter" => {
             counts(p, (1, usize::MAX), (0, 0), "none")?;
@@ -169,7 +199,10 @@ pub(super) fn parse(scene: &SceneDescription, index: PrimIndex) -> Result<Option
                     }
                 }
             }
-            Material::Antimatter { modifiers, shade_with }
+            Material::Antimatter {
+                modifiers,
+                shade_with,
+            }
         }
         _ => return Ok(None),
     };

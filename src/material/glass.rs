@@ -7,7 +7,9 @@
 //! per unit length inside; its index follows Hartmann's formula
 //! `n = rindex + hartmann / 500` at the mean wavelength (no dispersion).
 
-use super::{child, child_in, transfer, Material, ShadeContext, ShadeEnv, ShadowPass, Tracer, FTINY};
+use super::{
+    child, child_in, transfer, Material, ShadeContext, ShadeEnv, ShadowPass, Tracer, FTINY,
+};
 use super::{RayState, RayType};
 use crate::color::Color;
 use glam::DVec3;
@@ -42,7 +44,9 @@ pub(crate) fn glass_coefs(color: Color, rindex: f64, pdot: f64) -> (Color, Color
 }
 
 fn glass_args(mat: &Material) -> (Color, f64, bool) {
-    let Material::Glass { color, rindex } = *mat else { unreachable!("not glass") };
+    let Material::Glass { color, rindex } = *mat else {
+        unreachable!("not glass")
+    };
     let hastrans = color.max_element() > 1e-15;
     (color.max(Color::splat(1e-15)), rindex, hastrans)
 }
@@ -59,7 +63,11 @@ pub(super) fn shade_glass<T: Tracer>(
         return transfer(ctx, env, tracer);
     }
     let (color, rindex, hastrans) = glass_args(mat);
-    let (pnorm, pdot) = if rod < 0.0 { (-ctx.normal, -rod) } else { (ctx.normal, rod) };
+    let (pnorm, pdot) = if rod < 0.0 {
+        (-ctx.normal, -rod)
+    } else {
+        (ctx.normal, rod)
+    };
     let (trans, refl) = glass_coefs(color, rindex, pdot);
     let mut col = Color::ZERO;
     if hastrans {
@@ -74,13 +82,21 @@ pub(super) fn shadow_glass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -
     let rod = ctx.rod();
     let (color, rindex, hastrans) = glass_args(mat);
     if !env.opts.bv && rod <= 0.0 {
-        return ShadowPass::Through { factor: Color::ONE, dir: ctx.dir, state: ctx.state };
+        return ShadowPass::Through {
+            factor: Color::ONE,
+            dir: ctx.dir,
+            state: ctx.state,
+        };
     }
     if !hastrans {
         return ShadowPass::Blocked;
     }
     let (trans, _) = glass_coefs(color, rindex, rod.abs());
-    ShadowPass::Through { factor: trans, dir: ctx.dir, state: ctx.state }
+    ShadowPass::Through {
+        factor: trans,
+        dir: ctx.dir,
+        state: ctx.state,
+    }
 }
 
 /// Radiance's `mylog`: the log of a transmission per unit length.
@@ -105,7 +121,14 @@ struct Interface {
 }
 
 fn interface(mat: &Material, ctx: &ShadeContext) -> Interface {
-    let Material::Dielectric { color, rindex, hartmann } = *mat else { unreachable!("not dielectric") };
+    let Material::Dielectric {
+        color,
+        rindex,
+        hartmann,
+    } = *mat
+    else {
+        unreachable!("not dielectric")
+    };
     let mut nratio = rindex + hartmann / MLAMBDA;
     let (mut cos1, mut dnorm) = (ctx.rod(), ctx.normal);
     let absorb = Color::new(-mylog(color.x), -mylog(color.y), -mylog(color.z));
@@ -119,7 +142,13 @@ fn interface(mat: &Material, ctx: &ShadeContext) -> Interface {
     };
     let d2 = 1.0 - nratio * nratio * (1.0 - cos1 * cos1);
     if d2 < FTINY {
-        return Interface { refl: 1.0, refracted: None, dnorm, cos1, ctrans };
+        return Interface {
+            refl: 1.0,
+            refracted: None,
+            dnorm,
+            cos1,
+            ctrans,
+        };
     }
     let cos2 = d2.sqrt();
     let a = (cos1 - nratio * cos2) / (cos1 + nratio * cos2);
@@ -127,12 +156,21 @@ fn interface(mat: &Material, ctx: &ShadeContext) -> Interface {
     let refl = 0.5 * (a * a + b * b);
     let trans = (1.0 - refl) * nratio * nratio;
     let dir = (ctx.dir * nratio + dnorm * (nratio * cos1 - cos2)).normalize();
-    Interface { refl, refracted: Some((dir, trans)), dnorm, cos1, ctrans }
+    Interface {
+        refl,
+        refracted: Some((dir, trans)),
+        dnorm,
+        cos1,
+        ctrans,
+    }
 }
 
 /// The refracted ray's state: same ray, medium of the side it enters.
 fn refracted_state(ctx: &ShadeContext, ctrans: Color) -> RayState {
-    RayState { extinction: ctrans, ..ctx.state }
+    RayState {
+        extinction: ctrans,
+        ..ctx.state
+    }
 }
 
 /// Shades a dielectric interface (Radiance's `m_dielectric`).
@@ -149,7 +187,15 @@ pub(super) fn shade_dielectric<T: Tracer>(
         col += child_in(ctx, env, tracer, what, |s| s.extinction = it.ctrans);
     }
     let rdir = (ctx.dir + it.dnorm * (2.0 * it.cos1)).normalize();
-    col + child(ctx, env, tracer, RayType::REFLECTED, Color::splat(it.refl), rdir, 2)
+    col + child(
+        ctx,
+        env,
+        tracer,
+        RayType::REFLECTED,
+        Color::splat(it.refl),
+        rdir,
+        2,
+    )
 }
 
 /// A shadow ray at a dielectric is refracted (and blocked by total

@@ -35,7 +35,10 @@ pub(super) fn shade_light<T: Tracer>(
     env: &ShadeEnv,
     tracer: &mut T,
 ) -> Color {
-    let sampled = ctx.state.ctype.has(RayType(RayType::AMBIENT.0 | RayType::SPECULAR.0));
+    let sampled = ctx
+        .state
+        .ctype
+        .has(RayType(RayType::AMBIENT.0 | RayType::SPECULAR.0));
     let rod = ctx.rod();
     if sampled && !(rod < 0.0 || distglow(mat, ctx.dist)) {
         return Color::ZERO;

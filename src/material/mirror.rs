@@ -7,7 +7,9 @@
 //! whose first modifier is a material (shading the clipped object's cut
 //! face, which needs the whole ray tree in Radiance) shades as void.
 
-use super::{child, child_in, transfer, Material, RayState, RayType, ShadeContext, ShadeEnv, Tracer};
+use super::{
+    child, child_in, transfer, Material, RayState, RayType, ShadeContext, ShadeEnv, Tracer,
+};
 use crate::color::Color;
 use crate::scene::PrimIndex;
 
@@ -20,9 +22,14 @@ pub(super) fn shade_mirror<T: Tracer>(
     env: &ShadeEnv,
     tracer: &mut T,
 ) -> Color {
-    let Material::Mirror { color, alternate } = mat else { unreachable!("not a mirror") };
+    let Material::Mirror { color, alternate } = mat else {
+        unreachable!("not a mirror")
+    };
     let rod = ctx.rod();
-    let sampled = ctx.state.ctype.has(RayType(RayType::AMBIENT.0 | RayType::SPECULAR.0));
+    let sampled = ctx
+        .state
+        .ctype
+        .has(RayType(RayType::AMBIENT.0 | RayType::SPECULAR.0));
     if let Some(alt) = alternate {
         if !(sampled && rod > 0.0) {
             return match alt.and_then(|a| env.materials.get(a)) {
@@ -32,7 +39,11 @@ pub(super) fn shade_mirror<T: Tracer>(
         }
     }
     if rod < 0.0 {
-        return if env.opts.bv { Color::ZERO } else { transfer(ctx, env, tracer) };
+        return if env.opts.bv {
+            Color::ZERO
+        } else {
+            transfer(ctx, env, tracer)
+        };
     }
     let dir = (ctx.dir + ctx.normal * (2.0 * rod)).normalize();
     child(ctx, env, tracer, RayType::REFLECTED, *color, dir, 1)
@@ -62,7 +73,9 @@ pub(super) fn shade_antimatter<T: Tracer>(
     env: &ShadeEnv,
     tracer: &mut T,
 ) -> Color {
-    let Material::Antimatter { modifiers, .. } = mat else { unreachable!("not antimatter") };
+    let Material::Antimatter { modifiers, .. } = mat else {
+        unreachable!("not antimatter")
+    };
     let clip = clip_state(modifiers, ctx).clip;
     let what = (RayType::TRANS, Color::ONE, ctx.dir, 1);
     child_in(ctx, env, tracer, what, |s| s.clip = clip)

@@ -15,9 +15,9 @@ mod normal;
 mod options;
 mod ray;
 #[cfg(test)]
-pub(crate) mod testtracer;
-#[cfg(test)]
 mod tests;
+#[cfg(test)]
+pub(crate) mod testtracer;
 
 pub use light::{spot_out, spot_solid_angle};
 pub use options::RenderOptions;
@@ -42,32 +42,55 @@ pub enum Material {
     Metal { color: Color, spec: f64, rough: f64 },
     /// `trans`: `7 red green blue specularity roughness transmissivity
     /// transmitted_specular`.
-    Trans { color: Color, spec: f64, rough: f64, trans: f64, tspec: f64 },
+    Trans {
+        color: Color,
+        spec: f64,
+        rough: f64,
+        trans: f64,
+        tspec: f64,
+    },
     /// `mirror`: `[1 alternate] 0 3 red green blue`; the alternate material
     /// (`Some(None)` for void) shades rays other than source rays.
-    Mirror { color: Color, alternate: Option<Option<PrimIndex>> },
+    Mirror {
+        color: Color,
+        alternate: Option<Option<PrimIndex>>,
+    },
     /// `glass`: `3 red green blue [refractive_index]`, a thin pane; the
     /// colour is the transmissivity at normal incidence.
     Glass { color: Color, rindex: f64 },
     /// `dielectric`: `5 red green blue refractive_index hartmann`; the
     /// colour is the transmission per unit length inside.
-    Dielectric { color: Color, rindex: f64, hartmann: f64 },
+    Dielectric {
+        color: Color,
+        rindex: f64,
+        hartmann: f64,
+    },
     /// `light`: `3 red green blue` radiance.
     Light { color: Color },
     /// `illum`: `[1 alternate] 0 3 red green blue`: a source for direct
     /// lighting that looks like its alternate material (or is invisible).
-    Illum { color: Color, alternate: Option<PrimIndex> },
+    Illum {
+        color: Color,
+        alternate: Option<PrimIndex>,
+    },
     /// `glow`: `4 red green blue max_radius`: a source only within the
     /// radius (never if it is 0).
     Glow { color: Color, radius: f64 },
     /// `spotlight`: `7 red green blue angle x y z`: a light limited to a
     /// cone of full angle `angle` degrees around `aim` (whose length is the
     /// focal distance behind the surface).
-    Spotlight { color: Color, angle: f64, aim: DVec3 },
+    Spotlight {
+        color: Color,
+        angle: f64,
+        aim: DVec3,
+    },
     /// `antimatter`: `N mod1 mod2 ...`: surfaces with these modifiers are
     /// invisible inside it; `shade_with` (the first, unless void) would
     /// shade where the ray exits the clipped object.
-    Antimatter { modifiers: Vec<PrimIndex>, shade_with: Option<PrimIndex> },
+    Antimatter {
+        modifiers: Vec<PrimIndex>,
+        shade_with: Option<PrimIndex>,
+    },
 }
 
 impl Material {
@@ -222,7 +245,11 @@ pub(crate) fn child_in<T: Tracer>(
     (rt, coef, dir, dim): (RayType, Color, DVec3, u32),
     adjust: impl FnOnce(&mut RayState),
 ) -> Color {
-    let rand = if env.opts.lr <= 0 { tracer.random(dim) } else { 0.0 };
+    let rand = if env.opts.lr <= 0 {
+        tracer.random(dim)
+    } else {
+        0.0
+    };
     match ctx.state.spawn(rt, coef, ctx.dist, env.opts, rand) {
         Some((mut state, coef)) => {
             adjust(&mut state);
@@ -241,9 +268,17 @@ pub fn transfer<T: Tracer>(ctx: &ShadeContext, env: &ShadeEnv, tracer: &mut T) -
 /// The radiance leaving the hit of `ctx` toward the ray's origin, for a
 /// surface made of `mat`. The caller checks antimatter first: a surface
 /// whose modifier is in `ctx.state.clip` is not shaded but [`transfer`]red.
-pub fn shade<T: Tracer>(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv, tracer: &mut T) -> Color {
+pub fn shade<T: Tracer>(
+    mat: &Material,
+    ctx: &ShadeContext,
+    env: &ShadeEnv,
+    tracer: &mut T,
+) -> Color {
     let irrad = env.opts.irradiance
-        && !ctx.state.ctype.has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)));
+        && !ctx
+            .state
+            .ctype
+            .has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)));
     if irrad && !mat.is_light() && !matches!(mat, Material::Antimatter { .. }) {
         return match mat {
             Material::Trans { .. } | Material::Glass { .. } | Material::Dielectric { .. } => {
@@ -271,7 +306,11 @@ pub enum ShadowPass {
     Blocked,
     /// The shadow ray goes on from the hit point in direction `dir`, its
     /// transmittance multiplied by `factor`, with the new bookkeeping.
-    Through { factor: Color, dir: DVec3, state: RayState },
+    Through {
+        factor: Color,
+        dir: DVec3,
+        state: RayState,
+    },
 }
 
 /// How a shadow ray passes the surface of `ctx` made of `mat` (the SHADOW
@@ -292,12 +331,20 @@ pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> Shadow
         Material::Illum { alternate, .. } => match alternate.and_then(|a| env.materials.get(a)) {
             Some(alt) if !alt.is_light() => shadow_pass(alt, ctx, env),
             Some(_) => ShadowPass::Blocked,
-            None => ShadowPass::Through { factor: Color::ONE, dir: ctx.dir, state: ctx.state },
+            None => ShadowPass::Through {
+                factor: Color::ONE,
+                dir: ctx.dir,
+                state: ctx.state,
+            },
         },
         Material::Plastic { .. } | Material::Metal { .. } | Material::Mirror { .. }
             if ctx.back && !env.opts.bv =>
         {
-            ShadowPass::Through { factor: Color::ONE, dir: ctx.dir, state: ctx.state }
+            ShadowPass::Through {
+                factor: Color::ONE,
+                dir: ctx.dir,
+                state: ctx.state,
+            }
         }
         _ => ShadowPass::Blocked,
     }

@@ -56,14 +56,24 @@ fn setup(mat: &Material, ctx: &ShadeContext, st: f64, bv: bool) -> Option<NormDa
     let (color, spec, rough, t, ts, metal) = match *mat {
         Material::Plastic { color, spec, rough } => (color, spec, rough, 0.0, 0.0, false),
         Material::Metal { color, spec, rough } => (color, spec, rough, 0.0, 0.0, true),
-        Material::Trans { color, spec, rough, trans, tspec } => (color, spec, rough, trans, tspec, false),
+        Material::Trans {
+            color,
+            spec,
+            rough,
+            trans,
+            tspec,
+        } => (color, spec, rough, trans, tspec, false),
         _ => unreachable!("not a normal material"),
     };
     let rod = ctx.rod();
     if rod < 0.0 && !bv {
         return None;
     }
-    let (pnorm, pdot) = if rod < 0.0 { (-ctx.normal, -rod) } else { (ctx.normal, rod) };
+    let (pnorm, pdot) = if rod < 0.0 {
+        (-ctx.normal, -rod)
+    } else {
+        (ctx.normal, rod)
+    };
     let alpha2 = rough * rough;
     let pure = alpha2 <= FTINY;
     let pdot = pdot.max(0.001);
@@ -88,7 +98,11 @@ fn setup(mat: &Material, ctx: &ShadeContext, st: f64, bv: bool) -> Option<NormDa
         rblt: false,
         tblt: false,
     };
-    let fest = if pure && spec >= FRESTHRESH { fresne(pdot) } else { 0.0 };
+    let fest = if pure && spec >= FRESTHRESH {
+        fresne(pdot)
+    } else {
+        0.0
+    };
     nd.rspec += fest * (1.0 - nd.rspec);
     if matches!(mat, Material::Trans { .. }) {
         nd.trans = t * (1.0 - nd.rspec);
@@ -127,7 +141,15 @@ pub(super) fn shade_normal<T: Tracer>(
     };
     let mut col = Color::ZERO;
     if nd.tran && nd.pure {
-        col += child(ctx, env, tracer, RayType::TRANS, nd.mcolor * nd.tspec, nd.prdir, 1);
+        col += child(
+            ctx,
+            env,
+            tracer,
+            RayType::TRANS,
+            nd.mcolor * nd.tspec,
+            nd.prdir,
+            1,
+        );
     }
     if nd.refl && nd.pure {
         col += child(ctx, env, tracer, RayType::REFLECTED, nd.scolor, nd.vrefl, 2);
@@ -149,7 +171,9 @@ pub(super) fn shade_normal<T: Tracer>(
         let t = if nd.tblt { nd.trans } else { nd.tdiff };
         col += nd.mcolor * t * env.opts.av;
     }
-    col + crate::source::direct(ctx, col, env, tracer, |ldir, omega| dirnorm(&nd, ldir, omega))
+    col + crate::source::direct(ctx, col, env, tracer, |ldir, omega| {
+        dirnorm(&nd, ldir, omega)
+    })
 }
 
 /// The coefficient of a source of solid angle `omega` in direction `ldir`
@@ -157,7 +181,11 @@ pub(super) fn shade_normal<T: Tracer>(
 fn dirnorm(nd: &NormDat, ldir: DVec3, omega: f64) -> Color {
     let mut c = Color::ZERO;
     let ldot = nd.pnorm.dot(ldir);
-    if if ldot < 0.0 { nd.trans <= FTINY } else { nd.trans >= 1.0 - FTINY } {
+    if if ldot < 0.0 {
+        nd.trans <= FTINY
+    } else {
+        nd.trans >= 1.0 - FTINY
+    } {
         return c;
     }
     let (mut lrdiff, mut ltdiff) = (nd.rdiff, nd.tdiff);
@@ -217,7 +245,9 @@ fn targets(
     coef: Color,
     rand: f64,
 ) -> Option<(RayState, Color, u32)> {
-    let (mut st, mut coef) = ctx.state.spawn(RayType::SPECULAR, coef, ctx.dist, env.opts, rand)?;
+    let (mut st, mut coef) = ctx
+        .state
+        .spawn(RayType::SPECULAR, coef, ctx.dist, env.opts, rand)?;
     let mut n = 1;
     if env.opts.ss > 1.5 {
         let mut want = (env.opts.ss * ctx.state.weight + 0.5) as i64;
@@ -241,7 +271,11 @@ fn lobe<T: Tracer>(nd: &NormDat, ss: f64, tracer: &mut T, dim: &mut u32) -> (f64
     if (0.0..1.0).contains(&ss) {
         r1 = 1.0 - ss * r1;
     }
-    let d = if r1 <= FTINY { 1.0 } else { (nd.alpha2 * -r1.ln()).sqrt() };
+    let d = if r1 <= FTINY {
+        1.0
+    } else {
+        (nd.alpha2 * -r1.ln()).sqrt()
+    };
     (phi, d)
 }
 
@@ -254,7 +288,11 @@ fn gaussamp<T: Tracer>(nd: &NormDat, ctx: &ShadeContext, env: &ShadeEnv, tracer:
     let ron = nd.pnorm;
     let mut dim = 16;
     let ss = env.opts.ss;
-    let r = if env.opts.lr <= 0 { tracer.random(3) } else { 0.0 };
+    let r = if env.opts.lr <= 0 {
+        tracer.random(3)
+    } else {
+        0.0
+    };
     if nd.refl && !nd.rblt {
         if let Some((st, coef, n)) = targets(ctx, env, nd.scolor, r) {
             let (mut sum, mut taken, mut trials) = (Color::ZERO, 0, 0);
@@ -268,7 +306,11 @@ fn gaussamp<T: Tracer>(nd: &NormDat, ctx: &ShadeContext, env: &ShadeEnv, tracer:
                 if c <= FTINY {
                     continue;
                 }
-                let val = tracer.trace(&Ray::new(ctx.point, sdir.normalize()), Some(ctx.surface), &st);
+                let val = tracer.trace(
+                    &Ray::new(ctx.point, sdir.normalize()),
+                    Some(ctx.surface),
+                    &st,
+                );
                 if n > 1 {
                     sum += val * (2.0 / (1.0 + nd.pdot / c));
                 } else {
@@ -281,7 +323,11 @@ fn gaussamp<T: Tracer>(nd: &NormDat, ctx: &ShadeContext, env: &ShadeEnv, tracer:
             }
         }
     }
-    let r = if env.opts.lr <= 0 { tracer.random(4) } else { 0.0 };
+    let r = if env.opts.lr <= 0 {
+        tracer.random(4)
+    } else {
+        0.0
+    };
     if nd.tran && !nd.tblt {
         if let Some((st, coef, n)) = targets(ctx, env, nd.mcolor * nd.tspec, r) {
             let (mut taken, mut trials) = (0, 0);
@@ -304,7 +350,11 @@ fn gaussamp<T: Tracer>(nd: &NormDat, ctx: &ShadeContext, env: &ShadeEnv, tracer:
 /// A shadow ray at trans: only the smooth specular transmission passes.
 pub(super) fn shadow_trans(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> ShadowPass {
     match setup(mat, ctx, env.opts.st, env.opts.bv) {
-        None => ShadowPass::Through { factor: Color::ONE, dir: ctx.dir, state: ctx.state },
+        None => ShadowPass::Through {
+            factor: Color::ONE,
+            dir: ctx.dir,
+            state: ctx.state,
+        },
         Some(nd) if nd.tran && nd.pure => ShadowPass::Through {
             factor: nd.mcolor * nd.tspec,
             dir: nd.prdir,

@@ -52,7 +52,9 @@ impl ClipSet {
     /// Whether surfaces with modifier `m` are invisible to this ray.
     #[inline]
     pub fn contains(&self, m: PrimIndex) -> bool {
-        self.ids[..self.len as usize].iter().any(|&x| x as usize == m)
+        self.ids[..self.len as usize]
+            .iter()
+            .any(|&x| x as usize == m)
     }
 
     /// Adds `m` (entering antimatter); false if the set is full.
@@ -148,12 +150,20 @@ impl RayState {
             ctype: self.ctype.with(rt),
             depth: self.depth + u32::from(rt.has(RayType::RAYREFL)),
             weight: self.weight * rw,
-            source: if rt.has(RayType::RAYREFL) { None } else { self.source },
+            source: if rt.has(RayType::RAYREFL) {
+                None
+            } else {
+                self.source
+            },
             ..*self
         };
         let re = self.extinction.min_element() * dist;
         if re > 0.1 {
-            child.weight = if re > 92.0 { 0.0 } else { child.weight * (-re).exp() };
+            child.weight = if re > 92.0 {
+                0.0
+            } else {
+                child.weight * (-re).exp()
+            };
         }
         if child.weight <= 0.0 || !child.weight.is_finite() {
             return None;
@@ -189,20 +199,31 @@ mod tests {
         let o = RenderOptions::default();
         let mut r = RayState::primary();
         for _ in 0..7 {
-            r = r.spawn(RayType::REFLECTED, Color::ONE, 1.0, &o, 0.5).unwrap().0;
+            r = r
+                .spawn(RayType::REFLECTED, Color::ONE, 1.0, &o, 0.5)
+                .unwrap()
+                .0;
         }
         assert_eq!(r.depth, 7);
-        assert!(r.spawn(RayType::REFLECTED, Color::ONE, 1.0, &o, 0.5).is_none());
+        assert!(r
+            .spawn(RayType::REFLECTED, Color::ONE, 1.0, &o, 0.5)
+            .is_none());
         // A transferred ray does not add a level.
         assert!(r.spawn(RayType::TRANS, Color::ONE, 1.0, &o, 0.5).is_some());
         let p = RayState::primary();
-        assert!(p.spawn(RayType::REFLECTED, Color::splat(9e-4), 1.0, &o, 0.5).is_none());
+        assert!(p
+            .spawn(RayType::REFLECTED, Color::splat(9e-4), 1.0, &o, 0.5)
+            .is_none());
     }
 
     #[test]
     fn russian_roulette_is_unbiased() {
         // E[coef * survive] must equal the original coefficient.
-        let o = RenderOptions { lr: -10, lw: 0.01, ..Default::default() };
+        let o = RenderOptions {
+            lr: -10,
+            lw: 0.01,
+            ..Default::default()
+        };
         let p = RayState::primary();
         let c = Color::new(0.002, 0.003, 0.001);
         let n = 200_000;

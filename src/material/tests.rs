@@ -48,18 +48,54 @@ fn bad_arguments_exact_text() {
 #[test]
 fn parses_layouts_and_resolves_names() {
     let mut s = SceneDescription::default();
-    let p = prim(&mut s, None, "plastic", "wall", &[], &[0.5, 0.6, 0.7, 0.05, 0.1]);
+    let p = prim(
+        &mut s,
+        None,
+        "plastic",
+        "wall",
+        &[],
+        &[0.5, 0.6, 0.7, 0.05, 0.1],
+    );
     let g = prim(&mut s, None, "glass", "pane", &[], &[0.9, 0.9, 0.9]);
     let i = prim(&mut s, None, "illum", "win", &["pane"], &[1.0, 2.0, 3.0]);
-    let a = prim(&mut s, None, "antimatter", "hole", &["void", "wall", "wall"], &[]);
+    let a = prim(
+        &mut s,
+        None,
+        "antimatter",
+        "hole",
+        &["void", "wall", "wall"],
+        &[],
+    );
     let t = MaterialTable::build(&s).unwrap();
     assert_eq!(
         t.get(p),
-        Some(&Material::Plastic { color: Color::new(0.5, 0.6, 0.7), spec: 0.05, rough: 0.1 })
+        Some(&Material::Plastic {
+            color: Color::new(0.5, 0.6, 0.7),
+            spec: 0.05,
+            rough: 0.1
+        })
     );
-    assert_eq!(t.get(g), Some(&Material::Glass { color: Color::splat(0.9), rindex: 1.52 }));
-    assert_eq!(t.get(i), Some(&Material::Illum { color: Color::new(1.0, 2.0, 3.0), alternate: Some(g) }));
-    assert_eq!(t.get(a), Some(&Material::Antimatter { modifiers: vec![p], shade_with: None }));
+    assert_eq!(
+        t.get(g),
+        Some(&Material::Glass {
+            color: Color::splat(0.9),
+            rindex: 1.52
+        })
+    );
+    assert_eq!(
+        t.get(i),
+        Some(&Material::Illum {
+            color: Color::new(1.0, 2.0, 3.0),
+            alternate: Some(g)
+        })
+    );
+    assert_eq!(
+        t.get(a),
+        Some(&Material::Antimatter {
+            modifiers: vec![p],
+            shade_with: None
+        })
+    );
     let poly = prim(&mut s, Some(i), "polygon", "w", &[], &[0.0; 9]);
     assert_eq!(t.material_of(&s, poly), Some(i));
 }
@@ -69,8 +105,19 @@ fn parses_layouts_and_resolves_names() {
 fn furnace(m: Material, dir: DVec3, opts: &RenderOptions) -> Color {
     let mats = MaterialTable::from_vec(vec![Some(m)]);
     let sources = SourceSet::default();
-    let env = ShadeEnv { materials: &mats, sources: &sources, opts };
-    let shapes = vec![(Shape::Disc { c: DVec3::ZERO, n: DVec3::Z, r: f64::INFINITY }, 0)];
+    let env = ShadeEnv {
+        materials: &mats,
+        sources: &sources,
+        opts,
+    };
+    let shapes = vec![(
+        Shape::Disc {
+            c: DVec3::ZERO,
+            n: DVec3::Z,
+            r: f64::INFINITY,
+        },
+        0,
+    )];
     let mut tr = TestTracer::new(env, shapes);
     tr.background = |_| Color::ONE;
     let n = 400;
@@ -84,30 +131,88 @@ fn furnace(m: Material, dir: DVec3, opts: &RenderOptions) -> Color {
 
 #[test]
 fn white_furnace_no_material_creates_energy() {
-    let opts = RenderOptions { av: Color::ONE, ..Default::default() };
+    let opts = RenderOptions {
+        av: Color::ONE,
+        ..Default::default()
+    };
     let w = Color::ONE;
     let mats = [
-        Material::Plastic { color: w, spec: 0.0, rough: 0.0 },
-        Material::Plastic { color: w, spec: 0.05, rough: 0.0 },
-        Material::Plastic { color: w, spec: 0.1, rough: 0.2 },
-        Material::Metal { color: w, spec: 0.9, rough: 0.0 },
-        Material::Metal { color: w, spec: 0.9, rough: 0.3 },
-        Material::Trans { color: w, spec: 0.05, rough: 0.0, trans: 0.6, tspec: 0.5 },
-        Material::Trans { color: w, spec: 0.05, rough: 0.2, trans: 0.6, tspec: 0.5 },
-        Material::Mirror { color: w, alternate: None },
-        Material::Glass { color: w, rindex: 1.52 },
-        Material::Dielectric { color: w, rindex: 1.0, hartmann: 0.0 },
-        Material::Dielectric { color: w, rindex: 1.5, hartmann: 0.0 },
+        Material::Plastic {
+            color: w,
+            spec: 0.0,
+            rough: 0.0,
+        },
+        Material::Plastic {
+            color: w,
+            spec: 0.05,
+            rough: 0.0,
+        },
+        Material::Plastic {
+            color: w,
+            spec: 0.1,
+            rough: 0.2,
+        },
+        Material::Metal {
+            color: w,
+            spec: 0.9,
+            rough: 0.0,
+        },
+        Material::Metal {
+            color: w,
+            spec: 0.9,
+            rough: 0.3,
+        },
+        Material::Trans {
+            color: w,
+            spec: 0.05,
+            rough: 0.0,
+            trans: 0.6,
+            tspec: 0.5,
+        },
+        Material::Trans {
+            color: w,
+            spec: 0.05,
+            rough: 0.2,
+            trans: 0.6,
+            tspec: 0.5,
+        },
+        Material::Mirror {
+            color: w,
+            alternate: None,
+        },
+        Material::Glass {
+            color: w,
+            rindex: 1.52,
+        },
+        Material::Dielectric {
+            color: w,
+            rindex: 1.0,
+            hartmann: 0.0,
+        },
+        Material::Dielectric {
+            color: w,
+            rindex: 1.5,
+            hartmann: 0.0,
+        },
     ];
     for m in mats {
-        for dir in [DVec3::new(0.0, 0.0, -1.0), DVec3::new(0.8, 0.0, -0.6), DVec3::new(0.0, 0.99, -0.141)] {
+        for dir in [
+            DVec3::new(0.0, 0.0, -1.0),
+            DVec3::new(0.8, 0.0, -0.6),
+            DVec3::new(0.0, 0.99, -0.141),
+        ] {
             for back in [false, true] {
                 // Leaving a dense dielectric multiplies radiance by n^2
                 // (the solid angle widens): flux, not radiance, is kept.
                 if back && matches!(m, Material::Dielectric { rindex, .. } if rindex != 1.0) {
                     continue;
                 }
-                let d = if back { dir * DVec3::new(1.0, 1.0, -1.0) } else { dir }.normalize();
+                let d = if back {
+                    dir * DVec3::new(1.0, 1.0, -1.0)
+                } else {
+                    dir
+                }
+                .normalize();
                 let c = furnace(m.clone(), d, &opts);
                 assert!(c.max_element() <= 1.0 + 1e-3, "{m:?} {d} gives {c}");
                 assert!(c.min_element() >= 0.0, "{m:?} {d} gives {c}");
@@ -115,9 +220,24 @@ fn white_furnace_no_material_creates_energy() {
         }
     }
     // Lossless ones return all of it.
-    let c = furnace(Material::Mirror { color: w, alternate: None }, -DVec3::Z, &opts);
+    let c = furnace(
+        Material::Mirror {
+            color: w,
+            alternate: None,
+        },
+        -DVec3::Z,
+        &opts,
+    );
     assert!((c - w).abs().max_element() < 1e-9);
-    let c = furnace(Material::Plastic { color: w, spec: 0.1, rough: 0.2 }, -DVec3::Z, &opts);
+    let c = furnace(
+        Material::Plastic {
+            color: w,
+            spec: 0.1,
+            rough: 0.2,
+        },
+        -DVec3::Z,
+        &opts,
+    );
     assert!((c - w).abs().max_element() < 1e-9, "{c}");
 }
 
@@ -141,11 +261,32 @@ fn dielectric_slab_transmits_as_fresnel() {
     let sources = SourceSet::default();
     // A low -lw keeps the weak internal reflections (the default 1e-3
     // stops the second one at normal incidence, as in Radiance).
-    let opts = RenderOptions { lw: 1e-7, ..Default::default() };
-    let env = ShadeEnv { materials: &mats, sources: &sources, opts: &opts };
+    let opts = RenderOptions {
+        lw: 1e-7,
+        ..Default::default()
+    };
+    let env = ShadeEnv {
+        materials: &mats,
+        sources: &sources,
+        opts: &opts,
+    };
     let shapes = vec![
-        (Shape::Disc { c: DVec3::ZERO, n: DVec3::Z, r: f64::INFINITY }, 0),
-        (Shape::Disc { c: -DVec3::Z, n: -DVec3::Z, r: f64::INFINITY }, 0),
+        (
+            Shape::Disc {
+                c: DVec3::ZERO,
+                n: DVec3::Z,
+                r: f64::INFINITY,
+            },
+            0,
+        ),
+        (
+            Shape::Disc {
+                c: -DVec3::Z,
+                n: -DVec3::Z,
+                r: f64::INFINITY,
+            },
+            0,
+        ),
     ];
     let mut tr = TestTracer::new(env, shapes);
     tr.background = |d| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
@@ -159,12 +300,18 @@ fn dielectric_slab_transmits_as_fresnel() {
         let r = 0.5 * (rs + rp);
         let model = (1.0 - r) / (1.0 + r);
         // (-lr 7 cuts the series after a few internal reflections.)
-        assert!((got - model).abs() < 1e-4 * model, "{deg} deg: {got} vs {model}");
+        assert!(
+            (got - model).abs() < 1e-4 * model,
+            "{deg} deg: {got} vs {model}"
+        );
         // Per polarisation (exact for unpolarised light), which Radiance's
         // model follows within 1% up to 45 degrees.
         let exact = 0.5 * ((1.0 - rs) / (1.0 + rs) + (1.0 - rp) / (1.0 + rp));
         if deg <= 45.0 {
-            assert!((got - exact).abs() / exact < 0.01, "{deg} deg: {got} vs {exact}");
+            assert!(
+                (got - exact).abs() / exact < 0.01,
+                "{deg} deg: {got} vs {exact}"
+            );
         }
     }
     // One interface: the refracted fraction is Fresnel's 1 - R, and the
@@ -183,14 +330,30 @@ fn dielectric_slab_transmits_as_fresnel() {
 #[test]
 fn glass_pane_matches_radiance_formula() {
     let tn = 0.96;
-    let mats = MaterialTable::from_vec(vec![Some(Material::Glass { color: Color::splat(tn), rindex: 1.52 })]);
+    let mats = MaterialTable::from_vec(vec![Some(Material::Glass {
+        color: Color::splat(tn),
+        rindex: 1.52,
+    })]);
     let sources = SourceSet::default();
     let opts = RenderOptions::default();
-    let env = ShadeEnv { materials: &mats, sources: &sources, opts: &opts };
-    let shapes = vec![(Shape::Disc { c: DVec3::ZERO, n: DVec3::Z, r: f64::INFINITY }, 0)];
+    let env = ShadeEnv {
+        materials: &mats,
+        sources: &sources,
+        opts: &opts,
+    };
+    let shapes = vec![(
+        Shape::Disc {
+            c: DVec3::ZERO,
+            n: DVec3::Z,
+            r: f64::INFINITY,
+        },
+        0,
+    )];
     let mut tr = TestTracer::new(env, shapes);
     tr.background = |d| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
-    let got = tr.trace(&Ray::new(DVec3::Z, -DVec3::Z), None, &RayState::primary()).x;
+    let got = tr
+        .trace(&Ray::new(DVec3::Z, -DVec3::Z), None, &RayState::primary())
+        .x;
     // Normal incidence: r = ((n-1)/(n+1))^2, T = (1-r)^2 tn / (1 - r^2 tn^2).
     let r = ((1.52f64 - 1.0) / 2.52).powi(2);
     let want = (1.0 - r).powi(2) * tn / (1.0 - r * r * tn * tn);

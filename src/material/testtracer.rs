@@ -12,9 +12,16 @@ use glam::DVec3;
 /// An analytic surface with its material primitive.
 #[derive(Clone, Copy, Debug)]
 pub enum Shape {
-    Sphere { c: DVec3, r: f64 },
+    Sphere {
+        c: DVec3,
+        r: f64,
+    },
     /// A disc of radius `r` (infinite: a plane) with normal `n`.
-    Disc { c: DVec3, n: DVec3, r: f64 },
+    Disc {
+        c: DVec3,
+        n: DVec3,
+        r: f64,
+    },
 }
 
 pub struct TestTracer<'a> {
@@ -49,7 +56,11 @@ impl<'a> TestTracer<'a> {
                 let s = disc.sqrt();
                 let eps = 1e-9 * r;
                 // Leaving a sphere: only the far root counts.
-                let t = if b - s > eps && !leaving { b - s } else { b + s };
+                let t = if b - s > eps && !leaving {
+                    b - s
+                } else {
+                    b + s
+                };
                 (t > eps).then(|| (t, (ray.at(t) - c) / r, false))
             }
             Shape::Disc { c, n, r } => {
@@ -79,7 +90,14 @@ impl<'a> TestTracer<'a> {
         best
     }
 
-    fn context(ray: &Ray, t: f64, surface: u32, normal: DVec3, flat: bool, state: &RayState) -> ShadeContext {
+    fn context(
+        ray: &Ray,
+        t: f64,
+        surface: u32,
+        normal: DVec3,
+        flat: bool,
+        state: &RayState,
+    ) -> ShadeContext {
         ShadeContext {
             point: ray.at(t),
             normal,
@@ -131,8 +149,12 @@ impl Tracer for TestTracer<'_> {
         let (mut ray, mut leaving, mut tmax, mut state) = (*ray, leaving, tmax, *state);
         let mut factor = Color::ONE;
         for _ in 0..32 {
-            let hit = self.intersect(&ray, leaving).filter(|h| h.0 < tmax * (1.0 - 1e-9));
-            let Some((t, surface, normal, flat)) = hit else { return factor };
+            let hit = self
+                .intersect(&ray, leaving)
+                .filter(|h| h.0 < tmax * (1.0 - 1e-9));
+            let Some((t, surface, normal, flat)) = hit else {
+                return factor;
+            };
             let e = state.extinction * t;
             factor *= Color::new((-e.x).exp(), (-e.y).exp(), (-e.z).exp());
             if Some(surface) == target {
@@ -141,15 +163,27 @@ impl Tracer for TestTracer<'_> {
             let ctx = Self::context(&ray, t, surface, normal, flat, &state);
             let m = self.shapes[surface as usize].1;
             let pass = if state.clip.contains(m) {
-                ShadowPass::Through { factor: Color::ONE, dir: ray.dir, state }
+                ShadowPass::Through {
+                    factor: Color::ONE,
+                    dir: ray.dir,
+                    state,
+                }
             } else {
                 shadow_pass(env.materials.get(m).expect("material"), &ctx, &env)
             };
             match pass {
                 ShadowPass::Blocked => return Color::ZERO,
-                ShadowPass::Through { factor: f, dir, state: s } => {
+                ShadowPass::Through {
+                    factor: f,
+                    dir,
+                    state: s,
+                } => {
                     factor *= f;
-                    tmax = if dir == ray.dir { tmax - t } else { f64::INFINITY };
+                    tmax = if dir == ray.dir {
+                        tmax - t
+                    } else {
+                        f64::INFINITY
+                    };
                     ray = Ray::new(ctx.point, dir);
                     leaving = Some(surface);
                     state = s;
@@ -181,7 +215,11 @@ pub fn prim(
         sargs: sargs.iter().map(|s| s.to_string()).collect(),
         iargs: vec![],
         rargs: rargs.to_vec(),
-        span: crate::scene::Span { file: "test.rad".into(), line, col: 1 },
+        span: crate::scene::Span {
+            file: "test.rad".into(),
+            line,
+            col: 1,
+        },
     });
     line as usize - 1
 }

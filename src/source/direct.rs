@@ -54,18 +54,35 @@ pub fn direct<T: Tracer>(
     list.clear();
     for (sn, src) in env.sources.sources.iter().enumerate() {
         let mut rand = |dim| tracer.random(dim);
-        for_each_sample(src, sn, ctx.point, ctx.state.weight, env.opts, &mut rand, |s| {
-            let c = coef(s.dir, s.dom);
-            if c.max_element() <= 0.0 {
-                return;
-            }
-            let Some(dist) = aim(src, ctx.point, s.dir) else { return };
-            let val = c * src.emission;
-            let brt = bright(val);
-            if brt > 0.0 {
-                list.push(Contrib { source: sn, dir: s.dir, dist, val, brt, tail: 0.0 });
-            }
-        });
+        for_each_sample(
+            src,
+            sn,
+            ctx.point,
+            ctx.state.weight,
+            env.opts,
+            &mut rand,
+            |s| {
+                let c = coef(s.dir, s.dom);
+                if c.max_element() <= 0.0 {
+                    return;
+                }
+                let Some(dist) = aim(src, ctx.point, s.dir) else {
+                    return;
+                };
+                let val = c * src.emission;
+                let brt = bright(val);
+                if brt > 0.0 {
+                    list.push(Contrib {
+                        source: sn,
+                        dir: s.dir,
+                        dist,
+                        val,
+                        brt,
+                        tail: 0.0,
+                    });
+                }
+            },
+        );
     }
     let total = test_shadows(&mut list, ctx, accum, env, tracer);
     CONTRIBS.with(|c| *c.borrow_mut() = list);
@@ -112,7 +129,11 @@ fn test_shadows<T: Tracer>(
         nhits += 1;
     }
     if sn < n {
-        let prob = if sn > 0 { nhits as f64 / sn as f64 } else { 0.25 };
+        let prob = if sn > 0 {
+            nhits as f64 / sn as f64
+        } else {
+            0.25
+        };
         for c in &list[sn..] {
             total += c.val * prob.min(1.0);
         }

@@ -12,6 +12,8 @@
 mod direct;
 mod sample;
 mod shape;
+#[cfg(test)]
+mod tests;
 
 pub use direct::direct;
 pub use sample::SourceSample;
@@ -80,7 +82,10 @@ impl LightSource {
     }
     /// True for polygons and discs (`SFLAT`).
     pub fn is_flat(&self) -> bool {
-        matches!(self.shape, SourceShape::Polygon { .. } | SourceShape::Disc { .. })
+        matches!(
+            self.shape,
+            SourceShape::Polygon { .. } | SourceShape::Disc { .. }
+        )
     }
     /// True for spheres, discs and distant sources (`SCIR`).
     pub fn is_circular(&self) -> bool {
@@ -106,8 +111,12 @@ impl SourceSet {
     ) -> Result<SourceSet, SceneError> {
         let mut sources = Vec::new();
         for &(surface, prim) in surfaces {
-            let Some(mi) = materials.material_of(scene, prim) else { continue };
-            let Some(mat) = materials.get(mi) else { continue };
+            let Some(mi) = materials.material_of(scene, prim) else {
+                continue;
+            };
+            let Some(mat) = materials.get(mi) else {
+                continue;
+            };
             if let Some(src) = shape::make_source(scene, surface, prim, mi, mat)? {
                 sources.push(src);
             }

@@ -36,7 +36,10 @@ struct Parts {
 
 impl Parts {
     fn single() -> Self {
-        let mut p = Parts { list: [Part::default(); MAXSPART], n: 1 };
+        let mut p = Parts {
+            list: [Part::default(); MAXSPART],
+            n: 1,
+        };
         p.list[0].h = [1.0; 3];
         p
     }
@@ -48,7 +51,9 @@ fn skip(src: &LightSource, org: DVec3) -> bool {
         return true;
     }
     match src.prox {
-        Some(prox) if !src.is_distant() => org.distance_squared(src.sloc) > (prox + src.srad).powi(2),
+        Some(prox) if !src.is_distant() => {
+            org.distance_squared(src.sloc) > (prox + src.srad).powi(2)
+        }
         _ => false,
     }
 }
@@ -65,14 +70,36 @@ fn partition(src: &LightSource, org: DVec3, weight: f64, ds: f64) -> Parts {
         return parts;
     }
     let k = (2.0 * weight / ds).powi(2);
-    let (du2, dv2) = (k * src.ss[0].length_squared(), k * src.ss[1].length_squared());
+    let (du2, dv2) = (
+        k * src.ss[0].length_squared(),
+        k * src.ss[1].length_squared(),
+    );
     parts.n = 0;
-    let leaf = Part { c: [0.0; 3], h: [1.0; 3] };
-    split(org, MAXSPART, src.sloc, [src.ss[0], src.ss[1]], [du2, dv2], leaf, &mut parts);
+    let leaf = Part {
+        c: [0.0; 3],
+        h: [1.0; 3],
+    };
+    split(
+        org,
+        MAXSPART,
+        src.sloc,
+        [src.ss[0], src.ss[1]],
+        [du2, dv2],
+        leaf,
+        &mut parts,
+    );
     parts
 }
 
-fn split(org: DVec3, mp: usize, cent: DVec3, uv: [DVec3; 2], d2: [f64; 2], part: Part, out: &mut Parts) {
+fn split(
+    org: DVec3,
+    mp: usize,
+    cent: DVec3,
+    uv: [DVec3; 2],
+    d2: [f64; 2],
+    part: Part,
+    out: &mut Parts,
+) {
     let d = org.distance_squared(cent);
     if mp < 2 || (d >= d2[0] && d >= d2[1]) {
         out.list[out.n] = part;
@@ -118,8 +145,9 @@ pub(super) fn for_each_sample(
                 *vk += opts.dj * (1.0 - 2.0 * rand(dim + k as u32)) * part.h[k];
             }
         }
+        let mut area = 1.0;
         if src.is_circular() && (np > 1 || opts.dj > 0.7) {
-            trim(src, &mut v);
+            area = trim(src, &mut v);
         }
         let mut dir = src.sloc + src.ss[0] * v[0] + src.ss[1] * v[1] + src.ss[2] * v[2];
         if !src.is_distant() {
@@ -130,13 +158,17 @@ pub(super) fn for_each_sample(
             continue;
         }
         dir /= d;
-        let mut dom = if src.is_flat() {
-            -src.snorm.dot(dir) * part.h[0] * part.h[1]
-        } else {
-            part.h[0] * part.h[1] * part.h[2]
-        };
+        let mut dom = area
+            * if src.is_flat() {
+                -src.snorm.dot(dir) * part.h[0] * part.h[1]
+            } else {
+                part.h[0] * part.h[1] * part.h[2]
+            };
         if src.is_distant() {
-            f(SourceSample { dir, dom: dom * src.ss2 });
+            f(SourceSample {
+                dir,
+                dom: dom * src.ss2,
+            });
             continue;
         }
         if dom <= 1e-4 {
@@ -157,18 +189,42 @@ pub(super) fn for_each_sample(
 }
 
 /// Maps a square sample onto the disc (flat, distant) or the cube onto
-/// the ball (sphere), undoing the set-up's scale factors.
-fn trim(src: &LightSource, v: &mut [f64; 3]) {
+/// the ball (sphere), undoing the set-up's scale factors. Returns the area
+/// scale of the mapping at the sample (1 here).
+///
+/// Discs use Shirley and Chiu's concentric map, which keeps areas, so each
+/// part keeps its share of the disc. Radiance maps with
+/// `u sqrt(1 - v^2/2)`, which squeezes the corners and stretches the
+/// centre by 4/pi while still giving every part an equal share; that
+/// underestimates a large disc seen on its axis (by about 6% at a distance
+/// of one radius). This departure from Radiance keeps the closed-form
+/// answer; the sample positions differ slightly.
+fn trim(src: &LightSource, v: &mut [f64; 3]) -> f64 {
     if src.is_flat() || src.is_distant() {
-        let k = 1.128_379_17;
-        let (u, w) = (v[0], v[1]);
-        v[0] = u * k * (1.0 - 0.5 * w * w).sqrt();
-        v[1] = w * k * (1.0 - 0.5 * u * u).sqrt();
+        let k = std::f64::consts::FRAC_2_SQRT_PI;
+        let (a, b) = (v[0], v[1]);
+        let (r, phi) = if a == 0.0 && b == 0.0 {
+            (0.0, 0.0)
+        } else if a.abs() > b.abs() {
+            (a, std::f64::consts::FRAC_PI_4 * (b / a))
+        } else {
+            (
+                b,
+                std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b),
+            )
+        };
+        v[0] = k * r * phi.cos();
+        v[1] = k * r * phi.sin();
         v[2] = 0.0;
     } else if matches!(src.shape, SourceShape::Sphere { .. }) {
         let sum: f64 = v.iter().map(|x| x * x).sum();
         let max = v.iter().map(|x| x * x).fold(0.0, f64::max);
-        let t = if sum > FTINY * FTINY { (max / sum).sqrt() / 0.7236 } else { 0.0 };
+        let t = if sum > FTINY * FTINY {
+            (max / sum).sqrt() / 0.7236
+        } else {
+            0.0
+        };
         v.iter_mut().for_each(|x| *x *= t);
     }
+    1.0
 }

@@ -52,7 +52,9 @@ pub(super) fn make_source(
     material: PrimIndex,
     mat: &Material,
 ) -> Result<Option<LightSource>, SceneError> {
-    let Some(emission) = mat.emission() else { return Ok(None) };
+    let Some(emission) = mat.emission() else {
+        return Ok(None);
+    };
     if emission.max_element() <= FTINY {
         return Ok(None);
     }
@@ -100,7 +102,10 @@ pub(super) fn make_source(
             if r[3] <= FTINY {
                 return Err(bad(scene, prim, "illegal source radius"));
             }
-            src.shape = SourceShape::Sphere { center: DVec3::new(r[0], r[1], r[2]), radius: r[3] };
+            src.shape = SourceShape::Sphere {
+                center: DVec3::new(r[0], r[1], r[2]),
+                radius: r[3],
+            };
             src.sloc = DVec3::new(r[0], r[1], r[2]);
             src.srad = r[3];
             src.ss2 = PI * r[3] * r[3];
@@ -123,7 +128,13 @@ pub(super) fn make_source(
             src.ss = flat_ss(src.snorm, src.ss2);
         }
         "polygon" if r.len() >= 9 && r.len() % 3 == 0 => polygon(scene, prim, &mut src)?,
-        _ => return Err(bad(scene, prim, "illegal material: this surface cannot be a light source")),
+        _ => {
+            return Err(bad(
+                scene,
+                prim,
+                "illegal material: this surface cannot be a light source",
+            ))
+        }
     }
     if let Some(g) = glow {
         src.prox = Some(g);
@@ -144,7 +155,11 @@ pub(super) fn make_source(
 }
 
 /// Radiance's `fsetsrc`: centre, normal (Newell), area and sampling vectors.
-fn polygon(scene: &SceneDescription, prim: PrimIndex, src: &mut LightSource) -> Result<(), SceneError> {
+fn polygon(
+    scene: &SceneDescription,
+    prim: PrimIndex,
+    src: &mut LightSource,
+) -> Result<(), SceneError> {
     let verts: Vec<DVec3> = scene.primitives[prim]
         .rargs
         .chunks_exact(3)
@@ -162,9 +177,16 @@ fn polygon(scene: &SceneDescription, prim: PrimIndex, src: &mut LightSource) -> 
     src.snorm = nv.normalize();
     src.sloc = verts.iter().sum::<DVec3>() / n as f64;
     src.ss2 = area;
-    src.srad = verts.iter().map(|v| v.distance(src.sloc)).fold(0.0, f64::max);
+    src.srad = verts
+        .iter()
+        .map(|v| v.distance(src.sloc))
+        .fold(0.0, f64::max);
     src.ss = if n == 4 {
-        [(verts[1] - verts[0]) * 0.5, (verts[3] - verts[0]) * 0.5, DVec3::ZERO]
+        [
+            (verts[1] - verts[0]) * 0.5,
+            (verts[3] - verts[0]) * 0.5,
+            DVec3::ZERO,
+        ]
     } else {
         flat_ss(src.snorm, area)
     };
@@ -177,9 +199,8 @@ fn polygon(scene: &SceneDescription, prim: PrimIndex, src: &mut LightSource) -> 
 /// distant sources).
 pub(super) fn aim(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
     match &src.shape {
-        SourceShape::Distant => {
-            (2.0 * PI * (1.0 - src.sloc.dot(dir)) <= src.ss2 * (1.0 + 1e-9)).then_some(f64::INFINITY)
-        }
+        SourceShape::Distant => (2.0 * PI * (1.0 - src.sloc.dot(dir)) <= src.ss2 * (1.0 + 1e-9))
+            .then_some(f64::INFINITY),
         SourceShape::Sphere { center, radius } => {
             let oc = *center - org;
             let b = oc.dot(dir);

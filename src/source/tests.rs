@@ -1,0 +1,430 @@
+//! Direct lighting against closed-form irradiance (`-i` mode), at several
+//! scene scales, plus source visibility, spotlights and a mirror image.
+
+use super::SourceSet;
+use crate::color::Color;
+use crate::material::testtracer::{prim, Shape, TestTracer};
+use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
+use crate::raytrace::Ray;
+use crate::scene::SceneDescription;
+use glam::DVec3;
+use std::f64::consts::PI;
+
+const L: f64 = 100.0;
+
+/// A scene of one light surface (primitive `ptype` with `rargs`, material
+/// `light` unless `mat` says otherwise) and the ground plane z = 0.
+struct Setup {
+    scene: SceneDescription,
+    shapes: Vec<(Shape, usize)>,
+}
+
+fn setup(mat: (&str, &[f64]), ptype: &str, rargs: &[f64], shape: Option<Shape>) -> Setup {
+    let mut scene = SceneDescription::default();
+    let m = prim(&mut scene, None, mat.0, "lamp", &[], mat.1);
+    let s = prim(&mut scene, Some(m), ptype, "src", &[], rargs);
+    let g = prim(
+        &mut scene,
+        None,
+        "plastic",
+        "grey",
+        &[],
+        &[0.5, 0.5, 0.5, 0.0, 0.0],
+    );
+    let gp = prim(
+        &mut scene,
+        Some(g),
+        "ring",
+        "ground",
+        &[],
+        &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1e30],
+    );
+    let mut shapes = Vec::new();
+    // Surface ids are positions in `shapes`; a distant source has none.
+    if let Some(sh) = shape {
+        shapes.push((sh, m));
+    } else {
+        shapes.push((
+            Shape::Disc {
+                c: DVec3::splat(1e300),
+                n: DVec3::Z,
+                r: 0.0,
+            },
+            m,
+        ));
+    }
+    shapes.push((
+        Shape::Disc {
+            c: DVec3::ZERO,
+            n: DVec3::Z,
+            r: f64::INFINITY,
+        },
+        g,
+    ));
+    let _ = (s, gp);
+    Setup { scene, shapes }
+}
+
+impl Setup {
+    fn sources(&self, mats: &MaterialTable) -> SourceSet {
+        SourceSet::build(&self.scene, mats, &[(0, 1), (1, 3)]).unwrap()
+    }
+
+    /// The value of a view ray straight down onto the ground at `p`.
+    fn value(&self, p: DVec3, scale: f64, opts: &RenderOptions) -> Color {
+        self.mean(p, scale, opts, 1)
+    }
+
+    /// The mean over `n` samples (different random keys).
+    fn mean(&self, p: DVec3, scale: f64, opts: &RenderOptions, n: u32) -> Color {
+        let mats = MaterialTable::build(&self.scene).unwrap();
+        let sources = self.sources(&mats);
+        let env = ShadeEnv {
+            materials: &mats,
+            sources: &sources,
+            opts,
+        };
+        let mut tr = TestTracer::new(env, self.shapes.clone());
+        let ray = Ray::new(p + DVec3::Z * (1e-3 * scale), -DVec3::Z);
+        let mut sum = Color::ZERO;
+        for k in 0..n {
+            tr.key = crate::random::RandomKey::pixel(0, 0, 0, k);
+            sum += tr.trace(&ray, None, &RayState::primary());
+        }
+        sum / f64::from(n)
+    }
+}
+
+fn irradiance_opts() -> RenderOptions {
+    RenderOptions {
+        irradiance: true,
+        ..Default::default()
+    }
+}
+
+fn close(got: f64, want: f64, tol: f64, what: &str) {
+    assert!((got - want).abs() <= tol * want, "{what}: {got} vs {want}");
+}
+
+#[test]
+fn sphere_light_irradiance() {
+    for s in [1.0, 1e-3, 1e5] {
+        let (h, r) = (2.0 * s, 0.5 * s);
+        let sh = Shape::Sphere {
+            c: DVec3::new(0.0, 0.0, h),
+            r,
+        };
+        let set = setup(("light", &[L, L, L]), "sphere", &[0.0, 0.0, h, r], Some(sh));
+        for x in [0.0, 1.0 * s, 3.0 * s] {
+            // A sphere wholly above the horizon lights like a point:
+            // E = pi L (r/d)^2 cos(theta), d^2 = x^2 + h^2, cos = h/d.
+            let d2: f64 = x * x + h * h;
+            let want = PI * L * r * r / d2 * h / d2.sqrt();
+            let got = set.value(DVec3::new(x, 0.0, 0.0), s, &irradiance_opts()).y;
+            close(got, want, 0.01, &format!("sphere scale {s} x {x}"));
+        }
+    }
+}
+
+#[test]
+fn ring_light_irradiance() {
+    for s in [1.0, 1e-3, 1e5] {
+        let (h, rr) = (1.0 * s, 1.0 * s);
+        let c = DVec3::new(0.0, 0.0, h);
+        let sh = Shape::Disc {
+            c,
+            n: -DVec3::Z,
+            r: rr,
+        };
+        let set = setup(
+            ("light", &[L, L, L]),
+            "ring",
+            &[0.0, 0.0, h, 0.0, 0.0, -1.0, 0.0, rr],
+            Some(sh),
+        );
+        for x in [0.0, 0.5 * s, 2.0 * s] {
+            // A disc of radius R at height h parallel to the plane, seen
+            // from a point x off its axis:
+            // E = pi L / 2 * (1 - (h^2 + x^2 - R^2) / sqrt((h^2 + x^2 + R^2)^2 - 4 R^2 x^2)).
+            let (h2, x2, r2) = (h * h, x * x, rr * rr);
+            let want = PI * L / 2.0
+                * (1.0 - (h2 + x2 - r2) / ((h2 + x2 + r2).powi(2) - 4.0 * r2 * x2).sqrt());
+            // Jittered samples (-dj 1) are unbiased: their mean is within 1%.
+            let jit = RenderOptions {
+                dj: 1.0,
+                ..irradiance_opts()
+            };
+            let got = set.mean(DVec3::new(x, 0.0, 0.0), s, &jit, 400).y;
+            close(got, want, 0.01, &format!("ring scale {s} x {x}"));
+            // Part centres (-dj 0, -ds .25) are within 3% this close.
+            let got = set.value(DVec3::new(x, 0.0, 0.0), s, &irradiance_opts()).y;
+            close(got, want, 0.03, &format!("ring centres scale {s} x {x}"));
+        }
+    }
+}
+
+#[test]
+fn square_polygon_light_irradiance() {
+    let (h, a) = (1.0, 0.5);
+    let v = [[-a, -a, h], [-a, a, h], [a, a, h], [a, -a, h]];
+    let rargs: Vec<f64> = v.iter().flatten().copied().collect();
+    let set = setup(("light", &[L, L, L]), "polygon", &rargs, None);
+    // Below the centre of a square of side 2a: four corner rectangles a x a,
+    // each of form factor F = 1/(2 pi) * 2 * A/sqrt(1+A^2) atan(A/sqrt(1+A^2)),
+    // A = a/h; E = pi L * 4F.
+    let k = a / h;
+    let f = 1.0 / PI * k / (1.0 + k * k).sqrt() * (k / (1.0 + k * k).sqrt()).atan();
+    let jit = RenderOptions {
+        dj: 1.0,
+        ..irradiance_opts()
+    };
+    close(
+        set.mean(DVec3::ZERO, 1.0, &jit, 64).y,
+        PI * L * 4.0 * f,
+        0.01,
+        "square",
+    );
+    // Part centres: the midpoint rule over 4 x 4 parts, 1.2% high.
+    close(
+        set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y,
+        PI * L * 4.0 * f,
+        0.015,
+        "square centres",
+    );
+}
+
+#[test]
+fn sun_source_irradiance() {
+    for s in [1.0, 1e-3, 1e5] {
+        let dir = DVec3::new(0.3, 0.2, 1.0).normalize();
+        let set = setup(
+            ("light", &[L, L, L]),
+            "source",
+            &[0.3, 0.2, 1.0, 0.533],
+            None,
+        );
+        // A distant disc of angular diameter 0.533 degrees:
+        // E = L * 2 pi (1 - cos(0.533/2 degrees)) * cos(theta).
+        let omega = 2.0 * PI * (1.0 - (0.533f64 / 2.0).to_radians().cos());
+        let got = set
+            .value(DVec3::new(5.0 * s, -3.0 * s, 0.0), s, &irradiance_opts())
+            .y;
+        close(got, L * omega * dir.z, 0.01, &format!("sun scale {s}"));
+    }
+}
+
+#[test]
+fn ambient_value_and_radiance_mode() {
+    let sh = Shape::Sphere {
+        c: DVec3::new(0.0, 0.0, 2.0),
+        r: 0.5,
+    };
+    let set = setup(
+        ("light", &[L, L, L]),
+        "sphere",
+        &[0.0, 0.0, 2.0, 0.5],
+        Some(sh),
+    );
+    let opts = RenderOptions {
+        av: Color::splat(0.2),
+        ..Default::default()
+    };
+    let got = set.value(DVec3::ZERO, 1.0, &opts).y;
+    // Radiance = rho/pi * E + rho * av for the grey (0.5) plastic.
+    let e = PI * L * 0.25 / 4.0;
+    close(got, 0.5 / PI * e + 0.5 * 0.2, 1e-6, "plastic");
+    // -i: irradiance plus pi * av.
+    let opts = RenderOptions {
+        av: Color::splat(0.2),
+        irradiance: true,
+        ..Default::default()
+    };
+    close(
+        set.value(DVec3::ZERO, 1.0, &opts).y,
+        e + PI * 0.2,
+        1e-6,
+        "-i",
+    );
+}
+
+#[test]
+fn light_visibility_and_glow_radius() {
+    let sh = Shape::Sphere {
+        c: DVec3::new(0.0, 0.0, 2.0),
+        r: 0.5,
+    };
+    for (dv, want) in [(true, L), (false, 0.0)] {
+        let set = setup(
+            ("light", &[L, L, L]),
+            "sphere",
+            &[0.0, 0.0, 2.0, 0.5],
+            Some(sh),
+        );
+        let mats = MaterialTable::build(&set.scene).unwrap();
+        let sources = set.sources(&mats);
+        let opts = RenderOptions {
+            dv,
+            ..Default::default()
+        };
+        let env = ShadeEnv {
+            materials: &mats,
+            sources: &sources,
+            opts: &opts,
+        };
+        let mut tr = TestTracer::new(env, set.shapes.clone());
+        let c = tr.trace(
+            &Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z),
+            None,
+            &RayState::primary(),
+        );
+        assert_eq!(c.x, want);
+    }
+    // A glow of radius 0 is no source; one of radius 1 lights only within it.
+    let set = setup(
+        ("glow", &[L, L, L, 0.0]),
+        "sphere",
+        &[0.0, 0.0, 2.0, 0.5],
+        Some(sh),
+    );
+    let mats = MaterialTable::build(&set.scene).unwrap();
+    assert!(set.sources(&mats).is_empty());
+    // The ground point is 2 from the glow's centre.
+    let set = setup(
+        ("glow", &[L, L, L, 1.5]),
+        "sphere",
+        &[0.0, 0.0, 2.0, 0.5],
+        Some(sh),
+    );
+    assert_eq!(set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y, 0.0);
+    let set = setup(
+        ("glow", &[L, L, L, 2.5]),
+        "sphere",
+        &[0.0, 0.0, 2.0, 0.5],
+        Some(sh),
+    );
+    let near = set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y;
+    close(near, PI * L * 0.25 / 4.0, 1e-9, "glow within radius");
+}
+
+#[test]
+fn spotlight_cone() {
+    // A disc spotlight at height 1 aiming down with a 60 degree cone.
+    let sh = Shape::Disc {
+        c: DVec3::new(0.0, 0.0, 1.0),
+        n: -DVec3::Z,
+        r: 0.05,
+    };
+    let mat: &[f64] = &[L, L, L, 60.0, 0.0, 0.0, -1.0];
+    let set = setup(
+        ("spotlight", mat),
+        "ring",
+        &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.05],
+        Some(sh),
+    );
+    let inside = set
+        .value(DVec3::new(0.3, 0.0, 0.0), 1.0, &irradiance_opts())
+        .y;
+    let outside = set
+        .value(DVec3::new(1.0, 0.0, 0.0), 1.0, &irradiance_opts())
+        .y;
+    assert!(inside > 0.0 && outside == 0.0, "{inside} {outside}");
+    // Inside the cone the focal length 1 scales the solid angle by (d/(d+1))^2.
+    let d = (1.0f64 + 0.09).sqrt();
+    let cos = 1.0 / d;
+    let want = L * PI * 0.0025 / (d * d) * cos * cos * (d / (d + 1.0)).powi(2);
+    close(inside, want, 0.01, "spot");
+}
+
+#[test]
+fn shadows_block_and_glass_transmits() {
+    let mut set = setup(
+        ("light", &[L, L, L]),
+        "source",
+        &[0.0, 0.0, 1.0, 0.533],
+        None,
+    );
+    let free = set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y;
+    let b = prim(
+        &mut set.scene,
+        None,
+        "plastic",
+        "black",
+        &[],
+        &[0.0, 0.0, 0.0, 0.0, 0.0],
+    );
+    set.shapes.push((
+        Shape::Disc {
+            c: DVec3::new(0.0, 0.0, 1.0),
+            n: DVec3::Z,
+            r: 0.5,
+        },
+        b,
+    ));
+    assert_eq!(set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y, 0.0);
+    assert!(
+        set.value(DVec3::new(1.0, 0.0, 0.0), 1.0, &irradiance_opts())
+            .y
+            > 0.0
+    );
+    let g = prim(
+        &mut set.scene,
+        None,
+        "glass",
+        "pane",
+        &[],
+        &[0.96, 0.96, 0.96],
+    );
+    set.shapes[2].1 = g;
+    let through = set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y;
+    let r = (0.52f64 / 2.52).powi(2);
+    let t = (1.0 - r).powi(2) * 0.96 / (1.0 - r * r * 0.96 * 0.96);
+    close(through, free * t, 1e-6, "glass shadow");
+}
+
+#[test]
+fn mirror_shows_light_at_the_right_place() {
+    let sh = Shape::Sphere {
+        c: DVec3::new(0.0, 0.0, 2.0),
+        r: 0.1,
+    };
+    let mut set = setup(
+        ("light", &[L, L, L]),
+        "sphere",
+        &[0.0, 0.0, 2.0, 0.1],
+        Some(sh),
+    );
+    let m = prim(
+        &mut set.scene,
+        None,
+        "mirror",
+        "silver",
+        &[],
+        &[0.9, 0.8, 0.7],
+    );
+    set.shapes[1].1 = m;
+    let mats = MaterialTable::build(&set.scene).unwrap();
+    let sources = set.sources(&mats);
+    let opts = RenderOptions::default();
+    let env = ShadeEnv {
+        materials: &mats,
+        sources: &sources,
+        opts: &opts,
+    };
+    let mut tr = TestTracer::new(env, set.shapes.clone());
+    // From (2, 0, 2), the image of the light centre is seen at (1, 0, 0).
+    let eye = DVec3::new(2.0, 0.0, 2.0);
+    let look = |tr: &mut TestTracer, p: DVec3| {
+        tr.trace(
+            &Ray::new(eye, (p - eye).normalize()),
+            None,
+            &RayState::primary(),
+        )
+    };
+    let c = look(&mut tr, DVec3::new(1.0, 0.0, 0.0));
+    assert!(
+        (c - Color::new(0.9, 0.8, 0.7) * L).abs().max_element() < 1e-9,
+        "{c}"
+    );
+    // The image is 0.1 * (distance ratio) wide: 0.2 away it is gone.
+    assert_eq!(look(&mut tr, DVec3::new(1.2, 0.0, 0.0)), Color::ZERO);
+}
