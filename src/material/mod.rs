@@ -15,6 +15,8 @@ mod normal;
 mod options;
 mod ray;
 #[cfg(test)]
+mod shading_tests;
+#[cfg(test)]
 mod tests;
 #[cfg(test)]
 pub(crate) mod testtracer;

@@ -10,6 +10,8 @@
 //! Mirrors are not virtual sources (`-dr`, `-dp` unsupported).
 
 mod direct;
+#[cfg(test)]
+mod direct_tests;
 mod sample;
 mod shape;
 #[cfg(test)]

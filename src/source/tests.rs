@@ -10,16 +10,21 @@ use crate::scene::SceneDescription;
 use glam::DVec3;
 use std::f64::consts::PI;
 
-const L: f64 = 100.0;
+pub(super) const L: f64 = 100.0;
 
 /// A scene of one light surface (primitive `ptype` with `rargs`, material
 /// `light` unless `mat` says otherwise) and the ground plane z = 0.
-struct Setup {
-    scene: SceneDescription,
-    shapes: Vec<(Shape, usize)>,
+pub(super) struct Setup {
+    pub scene: SceneDescription,
+    pub shapes: Vec<(Shape, usize)>,
 }
 
-fn setup(mat: (&str, &[f64]), ptype: &str, rargs: &[f64], shape: Option<Shape>) -> Setup {
+pub(super) fn setup(
+    mat: (&str, &[f64]),
+    ptype: &str,
+    rargs: &[f64],
+    shape: Option<Shape>,
+) -> Setup {
     let mut scene = SceneDescription::default();
     let m = prim(&mut scene, None, mat.0, "lamp", &[], mat.1);
     let s = prim(&mut scene, Some(m), ptype, "src", &[], rargs);
@@ -66,17 +71,17 @@ fn setup(mat: (&str, &[f64]), ptype: &str, rargs: &[f64], shape: Option<Shape>) 
 }
 
 impl Setup {
-    fn sources(&self, mats: &MaterialTable) -> SourceSet {
+    pub fn sources(&self, mats: &MaterialTable) -> SourceSet {
         SourceSet::build(&self.scene, mats, &[(0, 1), (1, 3)]).unwrap()
     }
 
     /// The value of a view ray straight down onto the ground at `p`.
-    fn value(&self, p: DVec3, scale: f64, opts: &RenderOptions) -> Color {
+    pub fn value(&self, p: DVec3, scale: f64, opts: &RenderOptions) -> Color {
         self.mean(p, scale, opts, 1)
     }
 
     /// The mean over `n` samples (different random keys).
-    fn mean(&self, p: DVec3, scale: f64, opts: &RenderOptions, n: u32) -> Color {
+    pub fn mean(&self, p: DVec3, scale: f64, opts: &RenderOptions, n: u32) -> Color {
         let mats = MaterialTable::build(&self.scene).unwrap();
         let sources = self.sources(&mats);
         let env = ShadeEnv {
@@ -95,14 +100,14 @@ impl Setup {
     }
 }
 
-fn irradiance_opts() -> RenderOptions {
+pub(super) fn irradiance_opts() -> RenderOptions {
     RenderOptions {
         irradiance: true,
         ..Default::default()
     }
 }
 
-fn close(got: f64, want: f64, tol: f64, what: &str) {
+pub(super) fn close(got: f64, want: f64, tol: f64, what: &str) {
     assert!((got - want).abs() <= tol * want, "{what}: {got} vs {want}");
 }
 
@@ -211,220 +216,4 @@ fn sun_source_irradiance() {
             .y;
         close(got, L * omega * dir.z, 0.01, &format!("sun scale {s}"));
     }
-}
-
-#[test]
-fn ambient_value_and_radiance_mode() {
-    let sh = Shape::Sphere {
-        c: DVec3::new(0.0, 0.0, 2.0),
-        r: 0.5,
-    };
-    let set = setup(
-        ("light", &[L, L, L]),
-        "sphere",
-        &[0.0, 0.0, 2.0, 0.5],
-        Some(sh),
-    );
-    let opts = RenderOptions {
-        av: Color::splat(0.2),
-        ..Default::default()
-    };
-    let got = set.value(DVec3::ZERO, 1.0, &opts).y;
-    // Radiance = rho/pi * E + rho * av for the grey (0.5) plastic.
-    let e = PI * L * 0.25 / 4.0;
-    close(got, 0.5 / PI * e + 0.5 * 0.2, 1e-6, "plastic");
-    // -i: irradiance plus pi * av.
-    let opts = RenderOptions {
-        av: Color::splat(0.2),
-        irradiance: true,
-        ..Default::default()
-    };
-    close(
-        set.value(DVec3::ZERO, 1.0, &opts).y,
-        e + PI * 0.2,
-        1e-6,
-        "-i",
-    );
-}
-
-#[test]
-fn light_visibility_and_glow_radius() {
-    let sh = Shape::Sphere {
-        c: DVec3::new(0.0, 0.0, 2.0),
-        r: 0.5,
-    };
-    for (dv, want) in [(true, L), (false, 0.0)] {
-        let set = setup(
-            ("light", &[L, L, L]),
-            "sphere",
-            &[0.0, 0.0, 2.0, 0.5],
-            Some(sh),
-        );
-        let mats = MaterialTable::build(&set.scene).unwrap();
-        let sources = set.sources(&mats);
-        let opts = RenderOptions {
-            dv,
-            ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
-        let mut tr = TestTracer::new(env, set.shapes.clone());
-        let c = tr.trace(
-            &Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z),
-            None,
-            &RayState::primary(),
-        );
-        assert_eq!(c.x, want);
-    }
-    // A glow of radius 0 is no source; one of radius 1 lights only within it.
-    let set = setup(
-        ("glow", &[L, L, L, 0.0]),
-        "sphere",
-        &[0.0, 0.0, 2.0, 0.5],
-        Some(sh),
-    );
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    assert!(set.sources(&mats).is_empty());
-    // The ground point is 2 from the glow's centre.
-    let set = setup(
-        ("glow", &[L, L, L, 1.5]),
-        "sphere",
-        &[0.0, 0.0, 2.0, 0.5],
-        Some(sh),
-    );
-    assert_eq!(set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y, 0.0);
-    let set = setup(
-        ("glow", &[L, L, L, 2.5]),
-        "sphere",
-        &[0.0, 0.0, 2.0, 0.5],
-        Some(sh),
-    );
-    let near = set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y;
-    close(near, PI * L * 0.25 / 4.0, 1e-9, "glow within radius");
-}
-
-#[test]
-fn spotlight_cone() {
-    // A disc spotlight at height 1 aiming down with a 60 degree cone.
-    let sh = Shape::Disc {
-        c: DVec3::new(0.0, 0.0, 1.0),
-        n: -DVec3::Z,
-        r: 0.05,
-    };
-    let mat: &[f64] = &[L, L, L, 60.0, 0.0, 0.0, -1.0];
-    let set = setup(
-        ("spotlight", mat),
-        "ring",
-        &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.05],
-        Some(sh),
-    );
-    let inside = set
-        .value(DVec3::new(0.3, 0.0, 0.0), 1.0, &irradiance_opts())
-        .y;
-    let outside = set
-        .value(DVec3::new(1.0, 0.0, 0.0), 1.0, &irradiance_opts())
-        .y;
-    assert!(inside > 0.0 && outside == 0.0, "{inside} {outside}");
-    // Inside the cone the focal length 1 scales the solid angle by (d/(d+1))^2.
-    let d = (1.0f64 + 0.09).sqrt();
-    let cos = 1.0 / d;
-    let want = L * PI * 0.0025 / (d * d) * cos * cos * (d / (d + 1.0)).powi(2);
-    close(inside, want, 0.01, "spot");
-}
-
-#[test]
-fn shadows_block_and_glass_transmits() {
-    let mut set = setup(
-        ("light", &[L, L, L]),
-        "source",
-        &[0.0, 0.0, 1.0, 0.533],
-        None,
-    );
-    let free = set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y;
-    let b = prim(
-        &mut set.scene,
-        None,
-        "plastic",
-        "black",
-        &[],
-        &[0.0, 0.0, 0.0, 0.0, 0.0],
-    );
-    set.shapes.push((
-        Shape::Disc {
-            c: DVec3::new(0.0, 0.0, 1.0),
-            n: DVec3::Z,
-            r: 0.5,
-        },
-        b,
-    ));
-    assert_eq!(set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y, 0.0);
-    assert!(
-        set.value(DVec3::new(1.0, 0.0, 0.0), 1.0, &irradiance_opts())
-            .y
-            > 0.0
-    );
-    let g = prim(
-        &mut set.scene,
-        None,
-        "glass",
-        "pane",
-        &[],
-        &[0.96, 0.96, 0.96],
-    );
-    set.shapes[2].1 = g;
-    let through = set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y;
-    let r = (0.52f64 / 2.52).powi(2);
-    let t = (1.0 - r).powi(2) * 0.96 / (1.0 - r * r * 0.96 * 0.96);
-    close(through, free * t, 1e-6, "glass shadow");
-}
-
-#[test]
-fn mirror_shows_light_at_the_right_place() {
-    let sh = Shape::Sphere {
-        c: DVec3::new(0.0, 0.0, 2.0),
-        r: 0.1,
-    };
-    let mut set = setup(
-        ("light", &[L, L, L]),
-        "sphere",
-        &[0.0, 0.0, 2.0, 0.1],
-        Some(sh),
-    );
-    let m = prim(
-        &mut set.scene,
-        None,
-        "mirror",
-        "silver",
-        &[],
-        &[0.9, 0.8, 0.7],
-    );
-    set.shapes[1].1 = m;
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = set.sources(&mats);
-    let opts = RenderOptions::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, set.shapes.clone());
-    // From (2, 0, 2), the image of the light centre is seen at (1, 0, 0).
-    let eye = DVec3::new(2.0, 0.0, 2.0);
-    let look = |tr: &mut TestTracer, p: DVec3| {
-        tr.trace(
-            &Ray::new(eye, (p - eye).normalize()),
-            None,
-            &RayState::primary(),
-        )
-    };
-    let c = look(&mut tr, DVec3::new(1.0, 0.0, 0.0));
-    assert!(
-        (c - Color::new(0.9, 0.8, 0.7) * L).abs().max_element() < 1e-9,
-        "{c}"
-    );
-    // The image is 0.1 * (distance ratio) wide: 0.2 away it is gone.
-    assert_eq!(look(&mut tr, DVec3::new(1.2, 0.0, 0.0)), Color::ZERO);
 }
