@@ -18,9 +18,11 @@ pub(super) const LAMBERTIAN: Material = Material::Plastic {
     rough: 0.0,
 };
 
-/// Radiance's Fresnel estimate for smooth plastic and metal (`FRESNE`).
+/// Radiance's Fresnel estimate for smooth plastic and metal (`FRESNE`),
+/// with the offset of Radiance 6.0 (older releases subtract 0.00287989916,
+/// making it zero at normal incidence); checked against rtrace 6.0a.
 fn fresne(ci: f64) -> f64 {
-    (-5.85 * ci).exp() - 0.002_879_899_16
+    (-5.85 * ci).exp() - 0.002_029_430_64
 }
 /// Least specularity for the Fresnel estimate (`FRESTHRESH`).
 const FRESTHRESH: f64 = 0.017999;

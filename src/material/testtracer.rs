@@ -182,7 +182,12 @@ impl Tracer for TestTracer<'_> {
                     tmax = if dir == ray.dir {
                         tmax - t
                     } else {
-                        f64::INFINITY
+                        // Deviated: it must still reach the source.
+                        let src = &env.sources.sources[state.source.expect("aimed")];
+                        match src.aim(ctx.point, dir) {
+                            Some(t) => t,
+                            None => return Color::ZERO,
+                        }
                     };
                     ray = Ray::new(ctx.point, dir);
                     leaving = Some(surface);

@@ -12,6 +12,8 @@
 mod direct;
 #[cfg(test)]
 mod direct_tests;
+#[cfg(test)]
+mod rtrace_refs;
 mod sample;
 mod shape;
 #[cfg(test)]
@@ -82,6 +84,15 @@ impl LightSource {
     pub fn is_distant(&self) -> bool {
         matches!(self.shape, SourceShape::Distant)
     }
+    /// The distance at which a ray from `org` in unit direction `dir`
+    /// reaches this source's surface from the front (infinite for a
+    /// distant source the direction is within), or `None` if it misses.
+    /// A shadow ray deviated on its way (refracted by a dielectric) must be
+    /// re-aimed with this: if it misses, the source is not seen.
+    pub fn aim(&self, org: DVec3, dir: DVec3) -> Option<f64> {
+        shape::aim(self, org, dir)
+    }
+
     /// True for polygons and discs (`SFLAT`).
     pub fn is_flat(&self) -> bool {
         matches!(
