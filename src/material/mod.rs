@@ -20,10 +20,12 @@ mod shading_tests;
 mod tests;
 #[cfg(test)]
 pub(crate) mod testtracer;
+mod trace;
 
 pub use light::{spot_out, spot_solid_angle};
 pub use options::RenderOptions;
 pub use ray::{ClipSet, RayState, RayType, MAXCLIP};
+pub use trace::{extinction, ray_value, shadow_transmission, SurfaceHit};
 
 use crate::color::Color;
 use crate::raytrace::Ray;

@@ -2,7 +2,7 @@
 //! planes), wired to shading exactly as the renderer's BVH tracer must be
 //! (antimatter clip check, distant sources, shadow loop, extinction).
 
-use super::{shade, shadow_pass, RayState, ShadeContext, ShadeEnv, ShadowPass, Tracer};
+use super::{ray_value, shadow_transmission, RayState, ShadeEnv, SurfaceHit, Tracer};
 use crate::color::Color;
 use crate::random::RandomKey;
 use crate::raytrace::Ray;
@@ -77,37 +77,25 @@ impl<'a> TestTracer<'a> {
         }
     }
 
-    /// The nearest hit: (t, surface, normal, flat).
-    pub fn intersect(&self, ray: &Ray, leaving: Option<u32>) -> Option<(f64, u32, DVec3, bool)> {
-        let mut best: Option<(f64, u32, DVec3, bool)> = None;
-        for (i, (s, _)) in self.shapes.iter().enumerate() {
-            if let Some((t, n, flat)) = Self::hit_one(s, ray, leaving == Some(i as u32)) {
-                if best.is_none_or(|b| t < b.0) {
-                    best = Some((t, i as u32, n, flat));
+    /// The nearest hit before `tmax`.
+    pub fn intersect(&self, ray: &Ray, leaving: Option<u32>, tmax: f64) -> Option<SurfaceHit> {
+        let mut best: Option<SurfaceHit> = None;
+        for (i, &(ref s, m)) in self.shapes.iter().enumerate() {
+            if let Some((t, normal, flat)) = Self::hit_one(s, ray, leaving == Some(i as u32)) {
+                if t < tmax && best.is_none_or(|b| t < b.t) {
+                    let (modifier, material) = (Some(m), Some(m));
+                    best = Some(SurfaceHit {
+                        t,
+                        surface: i as u32,
+                        normal,
+                        flat,
+                        modifier,
+                        material,
+                    });
                 }
             }
         }
         best
-    }
-
-    fn context(
-        ray: &Ray,
-        t: f64,
-        surface: u32,
-        normal: DVec3,
-        flat: bool,
-        state: &RayState,
-    ) -> ShadeContext {
-        ShadeContext {
-            point: ray.at(t),
-            normal,
-            dir: ray.dir,
-            back: ray.dir.dot(normal) > 0.0,
-            surface,
-            flat,
-            dist: t,
-            state: *state,
-        }
     }
 }
 
@@ -117,85 +105,18 @@ impl Tracer for TestTracer<'_> {
         let saved = self.key;
         self.children += 1;
         self.key = saved.child(self.children);
-        let col = match self.intersect(ray, leaving) {
-            None => match env.sources.distant_hit(ray.dir) {
-                Some(i) => {
-                    let src = &env.sources.sources[i];
-                    let mat = env.materials.get(src.material).expect("source material");
-                    let ctx = Self::context(ray, 1e30, src.surface, -ray.dir, false, state);
-                    shade(mat, &ctx, &env, self)
-                }
-                None => (self.background)(ray.dir),
-            },
-            Some((t, surface, normal, flat)) => {
-                let ctx = Self::context(ray, t, surface, normal, flat, state);
-                let m = self.shapes[surface as usize].1;
-                let c = if state.clip.contains(m) {
-                    super::transfer(&ctx, &env, self)
-                } else {
-                    shade(env.materials.get(m).expect("material"), &ctx, &env, self)
-                };
-                let e = state.extinction * t;
-                c * Color::new((-e.x).exp(), (-e.y).exp(), (-e.z).exp())
-            }
-        };
+        let hit = self.intersect(ray, leaving, f64::INFINITY);
+        let background = (self.background)(ray.dir);
+        let col = ray_value(self, &env, ray, state, hit, background);
         self.key = saved;
         col
     }
 
     fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color {
         let env = self.env;
-        let target = state.source.map(|s| env.sources.sources[s].surface);
-        let (mut ray, mut leaving, mut tmax, mut state) = (*ray, leaving, tmax, *state);
-        let mut factor = Color::ONE;
-        for _ in 0..32 {
-            let hit = self
-                .intersect(&ray, leaving)
-                .filter(|h| h.0 < tmax * (1.0 - 1e-9));
-            let Some((t, surface, normal, flat)) = hit else {
-                return factor;
-            };
-            let e = state.extinction * t;
-            factor *= Color::new((-e.x).exp(), (-e.y).exp(), (-e.z).exp());
-            if Some(surface) == target {
-                return factor;
-            }
-            let ctx = Self::context(&ray, t, surface, normal, flat, &state);
-            let m = self.shapes[surface as usize].1;
-            let pass = if state.clip.contains(m) {
-                ShadowPass::Through {
-                    factor: Color::ONE,
-                    dir: ray.dir,
-                    state,
-                }
-            } else {
-                shadow_pass(env.materials.get(m).expect("material"), &ctx, &env)
-            };
-            match pass {
-                ShadowPass::Blocked => return Color::ZERO,
-                ShadowPass::Through {
-                    factor: f,
-                    dir,
-                    state: s,
-                } => {
-                    factor *= f;
-                    tmax = if dir == ray.dir {
-                        tmax - t
-                    } else {
-                        // Deviated: it must still reach the source.
-                        let src = &env.sources.sources[state.source.expect("aimed")];
-                        match src.aim(ctx.point, dir) {
-                            Some(t) => t,
-                            None => return Color::ZERO,
-                        }
-                    };
-                    ray = Ray::new(ctx.point, dir);
-                    leaving = Some(surface);
-                    state = s;
-                }
-            }
-        }
-        Color::ZERO
+        shadow_transmission(&env, ray, leaving, tmax, state, |r, l, t| {
+            self.intersect(r, l, t)
+        })
     }
 
     fn random(&mut self, dim: u32) -> f64 {
