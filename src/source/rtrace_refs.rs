@@ -8,7 +8,6 @@
 //! (plus `-ss 0` for the normal materials, `-i` for irradiance) reading
 //! `x y z dx dy dz` lines.
 
-use super::tests::setup;
 use super::SourceSet;
 use crate::color::Color;
 use crate::material::testtracer::{prim, Shape, TestTracer};
@@ -17,7 +16,7 @@ use crate::raytrace::Ray;
 use crate::scene::SceneDescription;
 use glam::DVec3;
 
-fn check(got: Color, want: [f64; 3], what: &str) {
+pub(super) fn check(got: Color, want: [f64; 3], what: &str) {
     let w = Color::from_array(want);
     let err = (got - w).abs().max_element();
     assert!(
@@ -341,77 +340,4 @@ fn mirror_and_glass_match_rtrace() {
             &format!("mirror ray {i}"),
         );
     }
-}
-
-/// `-i` under `lamp polygon src 0 0 12 -.5 -.5 1 -.5 .5 1 .5 .5 1 .5 -.5 1`;
-/// `solar source sun 0 0 4 0.3 0.2 1 0.533` (light 1000) behind
-/// `pane ring win 0 0 8 0 0 1 0 0 1 0 0.5` (glass .96); and
-/// `void spotlight sp 0 0 7 100 100 100 60 0 0 -1`, `sp ring src 0 0 8 0 0 1 0 0 -1 0 0.05`.
-#[test]
-fn irradiance_matches_rtrace() {
-    let opts = RenderOptions {
-        irradiance: true,
-        ..Default::default()
-    };
-    let v: Vec<f64> = [
-        [-0.5, -0.5, 1.0],
-        [-0.5, 0.5, 1.0],
-        [0.5, 0.5, 1.0],
-        [0.5, -0.5, 1.0],
-    ]
-    .concat();
-    let sq = setup(("light", &[100.0; 3]), "polygon", &v, None);
-    check(sq.value(DVec3::ZERO, 1.0, &opts), [76.13641; 3], "square");
-    check(
-        sq.value(DVec3::new(0.7, 0.2, 0.0), 1.0, &opts),
-        [42.07510; 3],
-        "square off",
-    );
-    let mut sun = setup(
-        ("light", &[1000.0; 3]),
-        "source",
-        &[0.3, 0.2, 1.0, 0.533],
-        None,
-    );
-    let pane = prim(&mut sun.scene, None, "glass", "pane", &[], &[0.96; 3]);
-    sun.shapes.push((
-        Shape::Disc {
-            c: DVec3::Z,
-            n: DVec3::Z,
-            r: 0.5,
-        },
-        pane,
-    ));
-    check(
-        sun.value(DVec3::ZERO, 1.0, &opts),
-        [0.05627436; 3],
-        "sun through glass",
-    );
-    check(
-        sun.value(DVec3::new(3.0, 0.0, 0.0), 1.0, &opts),
-        [0.06393800; 3],
-        "sun",
-    );
-    let sh = Shape::Disc {
-        c: DVec3::Z,
-        n: -DVec3::Z,
-        r: 0.05,
-    };
-    let mat: &[f64] = &[100.0, 100.0, 100.0, 60.0, 0.0, 0.0, -1.0];
-    let spot = setup(
-        ("spotlight", mat),
-        "ring",
-        &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.05],
-        Some(sh),
-    );
-    check(
-        spot.value(DVec3::new(0.3, 0.0, 0.0), 1.0, &opts),
-        [0.1724601; 3],
-        "spot",
-    );
-    check(
-        spot.value(DVec3::new(1.0, 0.0, 0.0), 1.0, &opts),
-        [0.0; 3],
-        "spot out",
-    );
 }

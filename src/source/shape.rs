@@ -232,13 +232,50 @@ fn plane_hit(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
     (t > 0.0).then_some(t)
 }
 
-/// Point-in-polygon by winding number in the polygon's plane.
+/// Point-in-polygon by crossings, in the plane's projection that drops
+/// the normal's largest axis (concave polygons too).
 fn inside_polygon(verts: &[DVec3], n: DVec3, p: DVec3) -> bool {
-    let mut winding = 0.0;
+    let a = n.abs();
+    let (x, y) = if a.x >= a.y && a.x >= a.z {
+        (1, 2)
+    } else if a.y >= a.z {
+        (2, 0)
+    } else {
+        (0, 1)
+    };
+    let (px, py) = (p[x], p[y]);
+    let mut inside = false;
+    let mut j = verts.len() - 1;
     for i in 0..verts.len() {
-        let a = verts[i] - p;
-        let b = verts[(i + 1) % verts.len()] - p;
-        winding += a.cross(b).dot(n).atan2(a.dot(b));
+        let (xi, yi, xj, yj) = (verts[i][x], verts[i][y], verts[j][x], verts[j][y]);
+        if (yi > py) != (yj > py) && px < xi + (py - yi) * (xj - xi) / (yj - yi) {
+            inside = !inside;
+        }
+        j = i;
     }
-    winding.abs() > PI
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn concave_polygon_inside() {
+        // An L in the plane y = 2 (normal along y), with its notch at x, z > 1.
+        let v = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]
+        .map(|(x, z)| DVec3::new(x, 2.0, z));
+        let n = DVec3::Y;
+        assert!(inside_polygon(&v, n, DVec3::new(0.5, 2.0, 1.5)));
+        assert!(inside_polygon(&v, n, DVec3::new(1.5, 2.0, 0.5)));
+        assert!(!inside_polygon(&v, n, DVec3::new(1.5, 2.0, 1.5)));
+        assert!(!inside_polygon(&v, n, DVec3::new(-0.1, 2.0, 0.5)));
+    }
 }

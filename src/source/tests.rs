@@ -1,6 +1,7 @@
 //! Direct lighting against closed-form irradiance (`-i` mode), at several
 //! scene scales, plus source visibility, spotlights and a mirror image.
 
+use super::rtrace_refs::check;
 use super::SourceSet;
 use crate::color::Color;
 use crate::material::testtracer::{prim, Shape, TestTracer};
@@ -216,4 +217,78 @@ fn sun_source_irradiance() {
             .y;
         close(got, L * omega * dir.z, 0.01, &format!("sun scale {s}"));
     }
+}
+
+/// Recorded from rtrace 6.0a (see rtrace_refs.rs for the command):
+/// `-i` under `lamp polygon src 0 0 12 -.5 -.5 1 -.5 .5 1 .5 .5 1 .5 -.5 1`;
+/// `solar source sun 0 0 4 0.3 0.2 1 0.533` (light 1000) behind
+/// `pane ring win 0 0 8 0 0 1 0 0 1 0 0.5` (glass .96); and
+/// `void spotlight sp 0 0 7 100 100 100 60 0 0 -1`, `sp ring src 0 0 8 0 0 1 0 0 -1 0 0.05`.
+#[test]
+fn irradiance_matches_rtrace() {
+    let opts = RenderOptions {
+        irradiance: true,
+        ..Default::default()
+    };
+    let v: Vec<f64> = [
+        [-0.5, -0.5, 1.0],
+        [-0.5, 0.5, 1.0],
+        [0.5, 0.5, 1.0],
+        [0.5, -0.5, 1.0],
+    ]
+    .concat();
+    let sq = setup(("light", &[100.0; 3]), "polygon", &v, None);
+    check(sq.value(DVec3::ZERO, 1.0, &opts), [76.13641; 3], "square");
+    check(
+        sq.value(DVec3::new(0.7, 0.2, 0.0), 1.0, &opts),
+        [42.07510; 3],
+        "square off",
+    );
+    let mut sun = setup(
+        ("light", &[1000.0; 3]),
+        "source",
+        &[0.3, 0.2, 1.0, 0.533],
+        None,
+    );
+    let pane = prim(&mut sun.scene, None, "glass", "pane", &[], &[0.96; 3]);
+    sun.shapes.push((
+        Shape::Disc {
+            c: DVec3::Z,
+            n: DVec3::Z,
+            r: 0.5,
+        },
+        pane,
+    ));
+    check(
+        sun.value(DVec3::ZERO, 1.0, &opts),
+        [0.05627436; 3],
+        "sun through glass",
+    );
+    check(
+        sun.value(DVec3::new(3.0, 0.0, 0.0), 1.0, &opts),
+        [0.06393800; 3],
+        "sun",
+    );
+    let sh = Shape::Disc {
+        c: DVec3::Z,
+        n: -DVec3::Z,
+        r: 0.05,
+    };
+    let mat: &[f64] = &[100.0, 100.0, 100.0, 60.0, 0.0, 0.0, -1.0];
+    let spot = setup(
+        ("spotlight", mat),
+        "ring",
+        &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.05],
+        Some(sh),
+    );
+    check(
+        spot.value(DVec3::new(0.3, 0.0, 0.0), 1.0, &opts),
+        [0.1724601; 3],
+        "spot",
+    );
+    check(
+        spot.value(DVec3::new(1.0, 0.0, 0.0), 1.0, &opts),
+        [0.0; 3],
+        "spot out",
+    );
 }
