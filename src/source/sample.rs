@@ -28,21 +28,11 @@ struct Part {
     h: [f64; 3],
 }
 
-/// Fixed-capacity list of parts (no allocation per ray).
-struct Parts {
-    list: [Part; MAXSPART],
-    n: usize,
-}
-
-impl Parts {
-    fn single() -> Self {
-        let mut p = Parts {
-            list: [Part::default(); MAXSPART],
-            n: 1,
-        };
-        p.list[0].h = [1.0; 3];
-        p
-    }
+impl Part {
+    const WHOLE: Part = Part {
+        c: [0.0; 3],
+        h: [1.0; 3],
+    };
 }
 
 /// Radiance's `srcskip`: a distant glow, or a glow too far from `org`.
@@ -59,36 +49,35 @@ fn skip(src: &LightSource, org: DVec3) -> bool {
 }
 
 /// Radiance's `flatpart` and `flt_partit`: split along the longer side
-/// until every part is at least its size over `-ds` away from `org`.
-fn partition(src: &LightSource, org: DVec3, weight: f64, ds: f64) -> Parts {
-    let mut parts = Parts::single();
+/// until every part is at least its size over `-ds` away from `org`, and
+/// call `f(part, index, several)` for each (`several`: more than one part).
+fn for_each_part(
+    src: &LightSource,
+    org: DVec3,
+    weight: f64,
+    ds: f64,
+    mut f: impl FnMut(Part, usize, bool),
+) {
     if ds <= FTINY || !src.is_flat() {
-        return parts;
+        return f(Part::WHOLE, 0, false);
     }
     if (org - src.sloc).dot(src.snorm) <= 0.0 {
-        parts.n = 0;
-        return parts;
+        return;
     }
     let k = (2.0 * weight / ds).powi(2);
-    let (du2, dv2) = (
+    let d2 = [
         k * src.ss[0].length_squared(),
         k * src.ss[1].length_squared(),
-    );
-    parts.n = 0;
-    let leaf = Part {
-        c: [0.0; 3],
-        h: [1.0; 3],
+    ];
+    let d = org.distance_squared(src.sloc);
+    let several = !(d >= d2[0] && d >= d2[1]);
+    let mut n = 0;
+    let mut emit = |p: Part| {
+        f(p, n, several);
+        n += 1;
     };
-    split(
-        org,
-        MAXSPART,
-        src.sloc,
-        [src.ss[0], src.ss[1]],
-        [du2, dv2],
-        leaf,
-        &mut parts,
-    );
-    parts
+    let uv = [src.ss[0], src.ss[1]];
+    split(org, MAXSPART, src.sloc, uv, d2, Part::WHOLE, &mut emit);
 }
 
 fn split(
@@ -98,14 +87,13 @@ fn split(
     uv: [DVec3; 2],
     d2: [f64; 2],
     part: Part,
-    out: &mut Parts,
+    out: &mut impl FnMut(Part),
 ) {
     let d = org.distance_squared(cent);
     if mp < 2 || (d >= d2[0] && d >= d2[1]) {
-        out.list[out.n] = part;
-        out.n += 1;
-        return;
+        return out(part);
     }
+    // Radiance halves U when du2 > dv2, else V.
     let i = usize::from(d2[0] <= d2[1]);
     let (mut uv, mut d2, mut part) = (uv, d2, part);
     uv[i] *= 0.5;
@@ -134,9 +122,7 @@ pub(super) fn for_each_sample(
     if skip(src, org) {
         return;
     }
-    let parts = partition(src, org, weight, opts.ds);
-    let np = parts.n;
-    for (pi, part) in parts.list[..np].iter().enumerate() {
+    for_each_part(src, org, weight, opts.ds, |part, pi, several| {
         let mut v = part.c;
         if opts.dj > FTINY {
             let dim = (1 << 16) + ((sn * MAXSPART + pi) as u32) * 3;
@@ -145,9 +131,8 @@ pub(super) fn for_each_sample(
                 *vk += opts.dj * (1.0 - 2.0 * rand(dim + k as u32)) * part.h[k];
             }
         }
-        let mut area = 1.0;
-        if src.is_circular() && (np > 1 || opts.dj > 0.7) {
-            area = trim(src, &mut v);
+        if src.is_circular() && (several || opts.dj > 0.7) {
+            trim(src, &mut v);
         }
         let mut dir = src.sloc + src.ss[0] * v[0] + src.ss[1] * v[1] + src.ss[2] * v[2];
         if !src.is_distant() {
@@ -155,42 +140,39 @@ pub(super) fn for_each_sample(
         }
         let d = dir.length();
         if d == 0.0 {
-            continue;
+            return;
         }
         dir /= d;
-        let mut dom = area
-            * if src.is_flat() {
-                -src.snorm.dot(dir) * part.h[0] * part.h[1]
-            } else {
-                part.h[0] * part.h[1] * part.h[2]
-            };
+        let mut dom = if src.is_flat() {
+            -src.snorm.dot(dir) * part.h[0] * part.h[1]
+        } else {
+            part.h[0] * part.h[1] * part.h[2]
+        };
         if src.is_distant() {
-            f(SourceSample {
+            return f(SourceSample {
                 dir,
                 dom: dom * src.ss2,
             });
-            continue;
         }
         if dom <= 1e-4 {
-            continue;
+            return;
         }
         dom *= src.ss2 / (d * d);
         if src.prox.is_some_and(|p| d > p) {
-            continue;
+            return;
         }
         if let Some(spot) = src.spot {
             if spot_out(spot.siz, spot.aim, dir) {
-                continue;
+                return;
             }
             dom *= (d / (d + spot.flen)).powi(2);
         }
         f(SourceSample { dir, dom });
-    }
+    });
 }
 
 /// Maps a square sample onto the disc (flat, distant) or the cube onto
-/// the ball (sphere), undoing the set-up's scale factors. Returns the area
-/// scale of the mapping at the sample (1 here).
+/// the ball (sphere), undoing the set-up's scale factors.
 ///
 /// Discs use Shirley and Chiu's concentric map, which keeps areas, so each
 /// part keeps its share of the disc. Radiance maps with
@@ -199,7 +181,7 @@ pub(super) fn for_each_sample(
 /// underestimates a large disc seen on its axis (by about 6% at a distance
 /// of one radius). This departure from Radiance keeps the closed-form
 /// answer; the sample positions differ slightly.
-fn trim(src: &LightSource, v: &mut [f64; 3]) -> f64 {
+fn trim(src: &LightSource, v: &mut [f64; 3]) {
     if src.is_flat() || src.is_distant() {
         let k = std::f64::consts::FRAC_2_SQRT_PI;
         let (a, b) = (v[0], v[1]);
@@ -226,5 +208,4 @@ fn trim(src: &LightSource, v: &mut [f64; 3]) -> f64 {
         };
         v.iter_mut().for_each(|x| *x *= t);
     }
-    1.0
 }
