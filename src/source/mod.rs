@@ -4,9 +4,10 @@
 //!
 //! Sources are surfaces whose material is light, illum, spotlight or glow
 //! (a glow only with a positive radius, and only within it): spheres,
-//! polygons, rings (discs, inner radius 0) and `source` primitives (distant
-//! lights given by direction and angular diameter). Cylinders, cones and
-//! other shapes with a light material are an error, as in Radiance.
+//! polygons, rings (discs, inner radius 0), cylinders and `source`
+//! primitives (distant lights given by direction and angular diameter).
+//! Cones, cups, tubes and bubbles with a light material are an error, as in
+//! Radiance.
 //! Mirrors are not virtual sources (`-dr`, `-dp` unsupported).
 
 mod direct;
@@ -36,6 +37,8 @@ pub enum SourceShape {
     Polygon { verts: Vec<DVec3> },
     /// A disc (ring with inner radius 0).
     Disc { radius: f64 },
+    /// A cylinder (Radiance's `SCYL`), seen from outside.
+    Cylinder { p0: DVec3, p1: DVec3, radius: f64 },
     /// A distant source (`source`).
     Distant,
 }
@@ -102,7 +105,10 @@ impl LightSource {
     }
     /// True for spheres, discs and distant sources (`SCIR`).
     pub fn is_circular(&self) -> bool {
-        !matches!(self.shape, SourceShape::Polygon { .. })
+        matches!(
+            self.shape,
+            SourceShape::Sphere { .. } | SourceShape::Disc { .. } | SourceShape::Distant
+        )
     }
 }
 

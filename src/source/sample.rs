@@ -58,6 +58,9 @@ fn for_each_part(
     ds: f64,
     mut f: impl FnMut(Part, usize, bool),
 ) {
+    if ds > FTINY && matches!(src.shape, SourceShape::Cylinder { .. }) {
+        return cylinder_parts(src, org, weight, ds, f);
+    }
     if ds <= FTINY || !src.is_flat() {
         return f(Part::WHOLE, 0, false);
     }
@@ -78,6 +81,45 @@ fn for_each_part(
     };
     let uv = [src.ss[0], src.ss[1]];
     split(org, MAXSPART, src.sloc, uv, d2, Part::WHOLE, &mut emit);
+}
+
+/// Radiance's `cylpart` and `cyl_partit`: a cylinder is cut along its
+/// axis only; none from inside its extended radius, one part when close
+/// or far.
+fn cylinder_parts(
+    src: &LightSource,
+    org: DVec3,
+    weight: f64,
+    ds: f64,
+    mut f: impl FnMut(Part, usize, bool),
+) {
+    let rad2 = 1.365 * src.ss[1].length_squared();
+    let v = org - src.sloc;
+    let su2 = src.ss[0].length_squared();
+    let dcent2 = v.length_squared();
+    let radial2 = dcent2 - v.dot(src.ss[0]).powi(2) / su2;
+    if radial2 <= rad2 {
+        return;
+    }
+    let safe2 = su2 * 4.0 * weight * weight / (ds * ds);
+    if radial2 <= 4.0 * rad2 || dcent2 >= safe2 {
+        return f(Part::WHOLE, 0, false);
+    }
+    let mut n = 0;
+    let mut emit = |p: Part| {
+        f(p, n, true);
+        n += 1;
+    };
+    let uv = [src.ss[0], DVec3::ZERO];
+    split(
+        org,
+        MAXSPART,
+        src.sloc,
+        uv,
+        [safe2, 0.0],
+        Part::WHOLE,
+        &mut emit,
+    );
 }
 
 fn split(
@@ -145,6 +187,9 @@ pub(super) fn for_each_sample(
         dir /= d;
         let mut dom = if src.is_flat() {
             -src.snorm.dot(dir) * part.h[0] * part.h[1]
+        } else if matches!(src.shape, SourceShape::Cylinder { .. }) {
+            // Radiance's `scylform`: the sine to the axis.
+            (1.0 - src.snorm.dot(dir).powi(2)).max(0.0).sqrt() * part.h[0]
         } else {
             part.h[0] * part.h[1] * part.h[2]
         };

@@ -127,6 +127,25 @@ pub(super) fn make_source(
             src.ss2 = PI * r[7] * r[7];
             src.ss = flat_ss(src.snorm, src.ss2);
         }
+        "cylinder" if r.len() == 7 => {
+            let (p0, p1) = (DVec3::new(r[0], r[1], r[2]), DVec3::new(r[3], r[4], r[5]));
+            let al = p0.distance(p1);
+            if r[6] <= FTINY || al == 0.0 {
+                return Err(bad(scene, prim, "illegal source radius"));
+            }
+            let ad = (p1 - p0) / al;
+            src.shape = SourceShape::Cylinder {
+                p0,
+                p1,
+                radius: r[6],
+            };
+            src.sloc = (p0 + p1) * 0.5;
+            src.snorm = ad;
+            src.srad = 0.5 * al;
+            src.ss2 = 2.0 * r[6] * al;
+            let w = perpendicular(ad) * (0.8559 * r[6]);
+            src.ss = [ad * (0.5 * al), w.cross(ad), w];
+        }
         "polygon" if r.len() >= 9 && r.len() % 3 == 0 => polygon(scene, prim, &mut src)?,
         _ => {
             return Err(bad(
@@ -215,11 +234,34 @@ pub(super) fn aim(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
             let t = plane_hit(src, org, dir)?;
             ((org + dir * t).distance_squared(src.sloc) <= radius * radius).then_some(t)
         }
+        SourceShape::Cylinder { p0, p1, radius } => cylinder_hit(*p0, *p1, *radius, org, dir),
         SourceShape::Polygon { verts } => {
             let t = plane_hit(src, org, dir)?;
             inside_polygon(verts, src.snorm, org + dir * t).then_some(t)
         }
     }
+}
+
+/// Distance to a cylinder's side, hit from outside.
+fn cylinder_hit(p0: DVec3, p1: DVec3, r: f64, org: DVec3, dir: DVec3) -> Option<f64> {
+    let axis = p1 - p0;
+    let al = axis.length();
+    let ad = axis / al;
+    let (o, d) = (org - p0, dir);
+    let (oc, dc) = (o - ad * o.dot(ad), d - ad * d.dot(ad));
+    let a = dc.length_squared();
+    let b = oc.dot(dc);
+    let c = oc.length_squared() - r * r;
+    if a == 0.0 || c <= 0.0 {
+        return None;
+    }
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = (-b - disc.sqrt()) / a;
+    let h = (o + d * t).dot(ad);
+    (t > 0.0 && (0.0..=al).contains(&h)).then_some(t)
 }
 
 /// Distance to a flat source's plane, hit from the front only.

@@ -292,3 +292,38 @@ fn irradiance_matches_rtrace() {
         "spot out",
     );
 }
+
+#[test]
+fn cylinder_light_irradiance() {
+    // A thin tube of radius r, length 2a, along x at height D: a line
+    // source of width 2r, E = 2 r L / D * (a D / (a^2 + D^2) + atan(a / D)).
+    let (a, d, r) = (1.0f64, 1.0f64, 0.01);
+    let (p0, p1) = (DVec3::new(-a, 0.0, d), DVec3::new(a, 0.0, d));
+    let rargs = [p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, r];
+    let set = setup(("light", &[L, L, L]), "cylinder", &rargs, None);
+    let want = 2.0 * r * L / d * (a * d / (a * a + d * d) + (a / d).atan());
+    let jit = RenderOptions {
+        dj: 1.0,
+        ..irradiance_opts()
+    };
+    close(
+        set.mean(DVec3::ZERO, 1.0, &jit, 400).y,
+        want,
+        0.01,
+        "tube jittered",
+    );
+    close(
+        set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y,
+        want,
+        0.02,
+        "tube",
+    );
+    // rtrace 6.0a -i on `lamp cylinder src 0 0 7 -1 0 1 1 0 1 0.01`.
+    check(
+        set.value(DVec3::ZERO, 1.0, &irradiance_opts()),
+        [2.575975; 3],
+        "tube rtrace",
+    );
+    let off = set.value(DVec3::new(0.7, 0.3, 0.0), 1.0, &irradiance_opts());
+    check(off, [1.849811; 3], "tube rtrace off axis");
+}
