@@ -6,6 +6,14 @@
 //! Shading is generic over a [`Tracer`], which the renderer implements on
 //! top of its BVH; child rays, shadow rays and random numbers go through it,
 //! so the hot path is monomorphised and allocates nothing.
+//!
+//! Wiring: at load time build a [`MaterialTable`], each surface's material
+//! (`material_of`) and the [`SourceSet`]. A view ray is
+//! `tracer.trace(&ray, None, &RayState::primary())`; the tracer's `trace`
+//! intersects and returns [`ray_value`] (black background), its `shadow`
+//! returns [`shadow_transmission`] with the same intersection, and its
+//! `random(dim)` draws from the current ray's `RandomKey`, the key of a
+//! child being its parent's `child(n)` for the n-th child traced.
 
 mod args;
 mod glass;

@@ -80,6 +80,8 @@ pub struct LightSource {
     pub spot: Option<Spot>,
     /// Never sampled (a distant glow: `SSKIP`).
     pub skip: bool,
+    /// Its material is an illum (seen as its alternate, never as a light).
+    pub illum: bool,
 }
 
 impl LightSource {
@@ -155,11 +157,15 @@ impl SourceSet {
 
     /// The distant source a ray escaping the scene in direction `dir` sees
     /// (Radiance's `sourcehit()`): the first that is not a glow, else the
-    /// first glow.
+    /// first glow. Distant illums are skipped (Radiance skips transparent
+    /// ones; an alternate material at infinity is not supported).
     pub fn distant_hit(&self, dir: DVec3) -> Option<usize> {
         let mut glow = None;
         for (i, s) in self.sources.iter().enumerate() {
-            if s.is_distant() && 2.0 * std::f64::consts::PI * (1.0 - s.sloc.dot(dir)) <= s.ss2 {
+            if s.is_distant()
+                && !s.illum
+                && 2.0 * std::f64::consts::PI * (1.0 - s.sloc.dot(dir)) <= s.ss2
+            {
                 if !s.skip {
                     return Some(i);
                 }

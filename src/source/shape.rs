@@ -74,6 +74,7 @@ pub(super) fn make_source(
         prox: None,
         spot: None,
         skip: false,
+        illum: matches!(mat, Material::Illum { .. }),
     };
     let glow = match *mat {
         Material::Glow { radius, .. } => Some(radius),
