@@ -22,6 +22,10 @@ pub enum Shape {
         n: DVec3,
         r: f64,
     },
+    /// A convex quadrilateral; the normal follows Radiance's vertex order.
+    Quad {
+        v: [DVec3; 4],
+    },
 }
 
 pub struct TestTracer<'a> {
@@ -73,6 +77,17 @@ impl<'a> TestTracer<'a> {
                 }
                 let t = (c - ray.org).dot(n) / den;
                 (t > 0.0 && ray.at(t).distance_squared(c) <= r * r).then_some((t, n, true))
+            }
+            Shape::Quad { v } => {
+                let n = (v[1] - v[0]).cross(v[2] - v[1]).normalize();
+                let den = ray.dir.dot(n);
+                if leaving || den.abs() < 1e-12 {
+                    return None;
+                }
+                let t = (v[0] - ray.org).dot(n) / den;
+                let p = ray.at(t);
+                let inside = (0..4).all(|i| (v[(i + 1) % 4] - v[i]).cross(p - v[i]).dot(n) >= 0.0);
+                (t > 0.0 && inside).then_some((t, n, true))
             }
         }
     }

@@ -15,6 +15,8 @@ mod direct;
 mod direct_tests;
 #[cfg(test)]
 mod rtrace_refs;
+#[cfg(test)]
+mod rtrace_sky;
 mod sample;
 mod shape;
 #[cfg(test)]

@@ -25,7 +25,7 @@ pub(super) fn check(got: Color, want: [f64; 3], what: &str) {
     );
 }
 
-fn rays(list: &[[f64; 6]]) -> Vec<Ray> {
+pub(super) fn rays(list: &[[f64; 6]]) -> Vec<Ray> {
     list.iter()
         .map(|r| {
             Ray::new(
