@@ -325,3 +325,63 @@ fn illum_looks_like_its_alternate() {
         assert!((c.x - want).abs() < 1e-12, "{c} vs {want}");
     }
 }
+
+#[test]
+fn shading_is_a_pure_function_of_the_sample() {
+    // Rough metal over a grey floor under a jittered disc light, with
+    // -ss 4: many random draws. The same sample gives the same value
+    // whatever was traced before it.
+    let mut s = SceneDescription::default();
+    let lamp = prim(&mut s, None, "light", "lamp", &[], &[50.0; 3]);
+    let disc = [0.0, 0.0, 2.0, 0.0, 0.0, -1.0, 0.0, 0.5];
+    let src = prim(&mut s, Some(lamp), "ring", "src", &[], &disc);
+    let m = prim(&mut s, None, "metal", "m", &[], &[0.8, 0.7, 0.6, 0.9, 0.2]);
+    let mats = MaterialTable::build(&s).unwrap();
+    let sources = SourceSet::build(&s, &mats, &[(0, src)]).unwrap();
+    let opts = RenderOptions {
+        ss: 4.0,
+        dj: 1.0,
+        av: Color::splat(0.1),
+        ..Default::default()
+    };
+    let env = ShadeEnv {
+        materials: &mats,
+        sources: &sources,
+        opts: &opts,
+    };
+    let shapes = vec![
+        (
+            Shape::Disc {
+                c: DVec3::new(0.0, 0.0, 2.0),
+                n: -DVec3::Z,
+                r: 0.5,
+            },
+            lamp,
+        ),
+        (
+            Shape::Disc {
+                c: DVec3::ZERO,
+                n: DVec3::Z,
+                r: f64::INFINITY,
+            },
+            m,
+        ),
+    ];
+    let mut tr = TestTracer::new(env, shapes);
+    tr.background = |d| Color::splat(d.z.max(0.0));
+    let ray = Ray::new(
+        DVec3::new(1.0, 0.0, 1.0),
+        DVec3::new(-1.0, 0.0, -1.0).normalize(),
+    );
+    let key = |k| crate::random::RandomKey::pixel(0, 3, 4, k);
+    let value = |tr: &mut TestTracer, k| {
+        tr.start(key(k));
+        tr.trace(&ray, None, &RayState::primary())
+    };
+    let first = value(&mut tr, 7);
+    for k in 0..5 {
+        value(&mut tr, k);
+    }
+    assert_eq!(value(&mut tr, 7), first);
+    assert_ne!(value(&mut tr, 8), first);
+}

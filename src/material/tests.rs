@@ -123,7 +123,7 @@ fn furnace(m: Material, dir: DVec3, opts: &RenderOptions) -> Color {
     let n = 400;
     let mut sum = Color::ZERO;
     for k in 0..n {
-        tr.key = crate::random::RandomKey::pixel(0, k, 0, 0);
+        tr.start(crate::random::RandomKey::pixel(0, k, 0, 0));
         sum += tr.trace(&Ray::new(-dir * 2.0, dir), None, &RayState::primary());
     }
     sum / f64::from(n)

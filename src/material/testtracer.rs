@@ -28,13 +28,24 @@ pub enum Shape {
     },
 }
 
+impl TestTracer<'_> {
+    /// Starts sample `key` of a view ray.
+    pub fn start(&mut self, key: RandomKey) {
+        self.key = key;
+        self.next_child = 0;
+    }
+}
+
 pub struct TestTracer<'a> {
     pub shapes: Vec<(Shape, PrimIndex)>,
     pub env: ShadeEnv<'a>,
     /// Radiance of rays that escape (as a function of direction).
     pub background: fn(DVec3) -> Color,
     pub key: RandomKey,
+    /// Rays traced so far (all levels).
     pub children: u64,
+    /// Number of the next child of the ray being shaded.
+    next_child: u64,
 }
 
 impl<'a> TestTracer<'a> {
@@ -45,6 +56,7 @@ impl<'a> TestTracer<'a> {
             background: |_| Color::ZERO,
             key: RandomKey::pixel(0, 0, 0, 0),
             children: 0,
+            next_child: 0,
         }
     }
 
@@ -117,13 +129,17 @@ impl<'a> TestTracer<'a> {
 impl Tracer for TestTracer<'_> {
     fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color {
         let env = self.env;
-        let saved = self.key;
+        // The child's key is its parent's `child(n)` for the n-th child, so
+        // randomness is a pure function of the path, not of trace order.
+        let (saved, n) = (self.key, self.next_child);
         self.children += 1;
-        self.key = saved.child(self.children);
+        self.key = saved.child(n);
+        self.next_child = 0;
         let hit = self.intersect(ray, leaving, f64::INFINITY);
         let background = (self.background)(ray.dir);
         let col = ray_value(self, &env, ray, state, hit, background);
         self.key = saved;
+        self.next_child = n + 1;
         col
     }
 

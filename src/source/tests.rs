@@ -94,7 +94,7 @@ impl Setup {
         let ray = Ray::new(p + DVec3::Z * (1e-3 * scale), -DVec3::Z);
         let mut sum = Color::ZERO;
         for k in 0..n {
-            tr.key = crate::random::RandomKey::pixel(0, 0, 0, k);
+            tr.start(crate::random::RandomKey::pixel(0, 0, 0, k));
             sum += tr.trace(&ray, None, &RayState::primary());
         }
         sum / f64::from(n)
