@@ -23,6 +23,8 @@ mod normal;
 mod options;
 mod ray;
 #[cfg(test)]
+mod robust_tests;
+#[cfg(test)]
 mod shading_tests;
 #[cfg(test)]
 mod tests;
