@@ -199,6 +199,11 @@ pub(super) fn parse(
                     }
                 }
             }
+            if modifiers.len() > super::MAXCLIP {
+                let n = modifiers.len();
+                let reason = format!("{n} modifiers, at most {} supported", super::MAXCLIP);
+                return Err(bad(p, reason));
+            }
             Material::Antimatter {
                 modifiers,
                 shade_with,
