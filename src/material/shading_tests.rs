@@ -325,3 +325,64 @@ fn illum_looks_like_its_alternate() {
         assert!((c.x - want).abs() < 1e-12, "{c} vs {want}");
     }
 }
+
+#[test]
+fn rough_specular_sampling_mean_matches_rtrace() {
+    // `void glow skyglow 0 0 4 1 1 1 0`, `skyglow source sky 0 0 4 -1 0 0.6 40`,
+    // `void metal mat 0 0 5 .8 .8 .8 .9 .2` on the ground; 20000 rays
+    // `1 0 1 -1 0 -1` through rtrace 6.0a averaged 0.39762 +- 0.00253 at
+    // -ss 1 and 0.343554 +- 0.00113 at -ss 4 (which weights samples).
+    let mut s = SceneDescription::default();
+    let sg = prim(&mut s, None, "glow", "skyglow", &[], &[1.0, 1.0, 1.0, 0.0]);
+    let sky = prim(
+        &mut s,
+        Some(sg),
+        "source",
+        "sky",
+        &[],
+        &[-1.0, 0.0, 0.6, 40.0],
+    );
+    let m = prim(
+        &mut s,
+        None,
+        "metal",
+        "mat",
+        &[],
+        &[0.8, 0.8, 0.8, 0.9, 0.2],
+    );
+    let mats = MaterialTable::build(&s).unwrap();
+    let sources = SourceSet::build(&s, &mats, &[(u32::MAX, sky)]).unwrap();
+    for (ss, want, sigma) in [(1.0, 0.39762, 0.00253), (4.0, 0.343554, 0.00113)] {
+        let opts = RenderOptions {
+            ss,
+            ..Default::default()
+        };
+        let env = ShadeEnv {
+            materials: &mats,
+            sources: &sources,
+            opts: &opts,
+        };
+        let ground = Shape::Disc {
+            c: DVec3::ZERO,
+            n: DVec3::Z,
+            r: 1000.0,
+        };
+        let mut tr = TestTracer::new(env, vec![(ground, m)]);
+        let ray = Ray::new(
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(-1.0, 0.0, -1.0).normalize(),
+        );
+        let n = 20000;
+        let mut sum = 0.0;
+        for k in 0..n {
+            tr.start(crate::random::RandomKey::pixel(0, k, 0, 0));
+            sum += tr.trace(&ray, None, &RayState::primary()).x;
+        }
+        let mean = sum / f64::from(n);
+        // Both are estimates with about the same spread: 3 sigma of the difference.
+        assert!(
+            (mean - want).abs() < 3.0 * sigma * 2f64.sqrt(),
+            "-ss {ss}: {mean} vs {want}"
+        );
+    }
+}
