@@ -39,6 +39,8 @@ pub struct RayCounts {
     pub ambient: u64,
     /// Ray/object intersection tests.
     pub intersections: u64,
+    /// View rays whose value was NaN or infinite (written as 0).
+    pub nonfinite: u64,
 }
 
 impl RayCounts {
@@ -55,12 +57,13 @@ impl RayCounts {
         self.transmitted += o.transmitted;
         self.ambient += o.ambient;
         self.intersections += o.intersections;
+        self.nonfinite += o.nonfinite;
     }
 }
 
 thread_local! {
     static COUNTS: std::cell::Cell<RayCounts> = const { std::cell::Cell::new(RayCounts {
-        primary: 0, shadow: 0, specular: 0, transmitted: 0, ambient: 0, intersections: 0,
+        primary: 0, shadow: 0, specular: 0, transmitted: 0, ambient: 0, intersections: 0, nonfinite: 0,
     }) };
 }
 

@@ -1,65 +1,165 @@
-//! The renderer proper: a loaded scene and its geometry, and the primary
-//! rays of one frame (Radiance's rpict `pixvalue`, raytrace.c's `rayvalue`).
-//!
-//! Until materials exist this shades by a simple rule: a surface shows its
-//! modifier's first colour times the cosine between ray and normal; light
-//! and glow materials show their radiance; a ray that escapes shows the
-//! distant source it points at, or black.
+//! The renderer proper: a loaded scene, its geometry, materials and light
+//! sources, and the primary rays of one frame (Radiance's rpict
+//! `pixvalue` and raytrace.c's `rayvalue`/`raytrans` wired to the BVH).
 
-use crate::accel::Geometry;
+use crate::accel::{Geometry, Hit};
 use crate::color::Color;
+use crate::material::{
+    ray_value, shadow_transmission, MaterialTable, RayState, RayType, RenderOptions, ShadeEnv,
+    SurfaceHit, Tracer,
+};
 use crate::pict::PixelSource;
 use crate::random::RandomKey;
 use crate::raytrace::{count, Ray};
 use crate::scene::{PrimIndex, SceneDescription, SceneError};
+use crate::source::SourceSet;
 use crate::view::View;
 
-/// A scene ready to trace: its primitives and the BVH over its surfaces.
+/// A scene ready to trace.
 pub struct Renderer {
     pub scene: SceneDescription,
     pub geometry: Geometry,
+    pub materials: MaterialTable,
+    pub sources: SourceSet,
+    /// Per surface: its modifier and the material that shades it.
+    surface_mods: Vec<(Option<PrimIndex>, Option<PrimIndex>)>,
+    pub opts: RenderOptions,
 }
 
 impl Renderer {
-    /// Builds the geometry of a loaded scene.
-    pub fn new(scene: SceneDescription) -> Result<Self, SceneError> {
+    /// Builds the geometry, material table and light sources of a scene.
+    pub fn new(scene: SceneDescription, opts: RenderOptions) -> Result<Self, SceneError> {
         let geometry = Geometry::build(&scene)?;
-        Ok(Renderer { scene, geometry })
+        let materials = MaterialTable::build(&scene)?;
+        let surface_mods = geometry
+            .surfaces
+            .iter()
+            .map(|s| {
+                let m = scene.primitives[s.prim].modifier;
+                (m, materials.material_of(&scene, s.prim))
+            })
+            .collect();
+        let mut ids: Vec<(u32, PrimIndex)> = (0..geometry.surfaces.len())
+            .map(|i| (i as u32, geometry.surfaces[i].prim))
+            .collect();
+        // Distant sources are never hit in the BVH; give them ids no surface has.
+        ids.extend(
+            geometry
+                .sources
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (u32::MAX - i as u32, s.prim)),
+        );
+        let sources = SourceSet::build(&scene, &materials, &ids)?;
+        Ok(Renderer {
+            scene,
+            geometry,
+            materials,
+            sources,
+            surface_mods,
+            opts,
+        })
     }
 
-    /// The first colour of a primitive's modifier (its material), or grey.
-    fn modifier_colour(&self, prim: PrimIndex) -> (Color, bool) {
-        let Some(m) = self.scene.primitives[prim].modifier else {
-            return (Color::splat(0.5), false);
-        };
-        let m = &self.scene.primitives[m];
-        let emits = matches!(m.ptype.as_str(), "light" | "glow" | "illum" | "spotlight");
-        match m.rargs.get(0..3) {
-            Some(c) => (Color::new(c[0], c[1], c[2]), emits),
-            None => (Color::splat(0.5), emits),
+    fn env(&self) -> ShadeEnv<'_> {
+        ShadeEnv {
+            materials: &self.materials,
+            sources: &self.sources,
+            opts: &self.opts,
         }
     }
 
-    /// The value of one ray.
-    pub fn trace(&self, ray: &Ray, tmax: f64) -> Color {
+    fn surface_hit(&self, h: Hit) -> SurfaceHit {
+        let (modifier, material) = self.surface_mods[h.surface as usize];
+        let flat = matches!(
+            self.geometry.surfaces[h.surface as usize].object,
+            crate::object::Object::Face(_) | crate::object::Object::Ring(_)
+        );
+        SurfaceHit {
+            t: h.t,
+            surface: h.surface,
+            normal: h.normal,
+            flat,
+            modifier,
+            material,
+        }
+    }
+
+    /// The nearest surface hit before `tmax`, counted.
+    fn intersect(&self, ray: &Ray, leaving: Option<u32>, tmax: f64) -> Option<SurfaceHit> {
         let mut tests = 0u64;
-        let hit = self.geometry.intersect(ray, None, tmax, &mut tests);
+        let hit = self.geometry.intersect(ray, leaving, tmax, &mut tests);
         count(|c| c.intersections += tests);
-        match hit {
-            Some(h) => {
-                let (colour, emits) =
-                    self.modifier_colour(self.geometry.surfaces[h.surface as usize].prim);
-                if emits {
-                    colour
-                } else {
-                    colour * ray.dir.dot(h.normal).abs()
-                }
-            }
-            None => match self.geometry.distant_source_hit(ray.dir) {
-                Some(s) => self.modifier_colour(self.geometry.sources[s].prim).0,
-                None => Color::ZERO,
-            },
+        hit.map(|h| self.surface_hit(h))
+    }
+
+    /// The value of a view ray for sample `key`.
+    pub fn trace_primary(&self, ray: &Ray, tmax: f64, key: RandomKey) -> Color {
+        let mut t = BvhTracer {
+            renderer: self,
+            key,
+            next_child: 0,
+            tmax,
+        };
+        let c = t.trace(ray, None, &RayState::primary());
+        if c.is_finite() {
+            c
+        } else {
+            count(|c| c.nonfinite += 1);
+            Color::ZERO
         }
+    }
+}
+
+/// The renderer's side of shading: child rays through the BVH, keyed
+/// randomness (a child's key is its parent's `child(n)` for the n-th
+/// child, so values never depend on trace order).
+struct BvhTracer<'a> {
+    renderer: &'a Renderer,
+    key: RandomKey,
+    next_child: u64,
+    /// Aft clipping distance of the view ray (`-va`); children are unclipped.
+    tmax: f64,
+}
+
+impl Tracer for BvhTracer<'_> {
+    fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color {
+        let r = self.renderer;
+        count(|c| {
+            let t = state.rtype;
+            if t.has(RayType::PRIMARY) {
+                c.primary += 1;
+            } else if t.has(RayType::AMBIENT) {
+                c.ambient += 1;
+            } else if t.has(RayType::REFRACTED) || t.has(RayType::TRANS) {
+                c.transmitted += 1;
+            } else {
+                c.specular += 1;
+            }
+        });
+        let (saved, n) = (self.key, self.next_child);
+        self.key = saved.child(n);
+        self.next_child = 0;
+        let tmax = std::mem::replace(&mut self.tmax, f64::INFINITY);
+        let hit = r.intersect(ray, leaving, tmax);
+        let env = r.env();
+        let col = ray_value(self, &env, ray, state, hit, Color::ZERO);
+        self.key = saved;
+        self.next_child = n + 1;
+        col
+    }
+
+    fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color {
+        let r = self.renderer;
+        count(|c| c.shadow += 1);
+        let env = r.env();
+        shadow_transmission(&env, ray, leaving, tmax, state, |ray, l, t| {
+            r.intersect(ray, l, t)
+        })
+    }
+
+    fn random(&mut self, dim: u32) -> f64 {
+        self.key.get(dim)
     }
 }
 
@@ -75,9 +175,9 @@ pub struct FrameRays<'a> {
 }
 
 impl FrameRays<'_> {
-    /// The primary ray through pixel (x, y), y from the bottom, with jitter.
-    pub fn primary_ray(&self, x: u32, y: u32) -> Option<(Ray, f64)> {
-        let key = RandomKey::pixel(self.frame, x, y, 0);
+    /// The primary ray through pixel (x, y), y from the bottom, with jitter
+    /// as rpict's `pixjitter`, and its aft clipping distance.
+    pub fn primary_ray(&self, key: RandomKey, x: u32, y: u32) -> Option<(Ray, f64)> {
         let jx = 0.5 + self.jitter * (0.5 - key.get(0));
         let jy = 0.5 + self.jitter * (0.5 - key.get(1));
         let hx = (f64::from(x) + jx) / f64::from(self.width);
@@ -88,11 +188,9 @@ impl FrameRays<'_> {
 
 impl PixelSource for FrameRays<'_> {
     fn trace(&self, x: u32, y: u32) -> Color {
-        match self.primary_ray(x, y) {
-            Some((ray, tmax)) => {
-                count(|c| c.primary += 1);
-                self.renderer.trace(&ray, tmax)
-            }
+        let key = RandomKey::pixel(self.frame, x, y, 0);
+        match self.primary_ray(key, x, y) {
+            Some((ray, tmax)) => self.renderer.trace_primary(&ray, tmax, key),
             None => Color::ZERO,
         }
     }

@@ -11,7 +11,31 @@ use std::path::PathBuf;
 
 /// rpict options of more than one letter that take this many values.
 /// They are rewritten from `-word` to `--word` for clap.
-const RPICT_WORDS: &[(&str, usize)] = &[("pa", 1), ("ps", 1), ("pt", 1), ("pj", 1)];
+const RPICT_WORDS: &[(&str, usize)] = &[
+    ("pa", 1),
+    ("ps", 1),
+    ("pt", 1),
+    ("pj", 1),
+    ("dj", 1),
+    ("ds", 1),
+    ("dt", 1),
+    ("dc", 1),
+    ("dr", 1),
+    ("dp", 1),
+    ("st", 1),
+    ("ss", 1),
+    ("lr", 1),
+    ("lw", 1),
+    ("av", 3),
+];
+
+/// rpict's boolean switches, their clap names and defaults: `-dv` alone
+/// toggles, `-dv+` sets, `-dv-` clears, as Radiance's option parser does.
+const RPICT_SWITCHES: &[(&str, &str, bool)] = &[
+    ("dv", "dv", true),
+    ("i", "irradiance", false),
+    ("bv", "bv", true),
+];
 
 /// View options (`-v...`) and how many values each takes.
 fn view_arity(word: &str) -> Option<usize> {
@@ -35,6 +59,8 @@ pub struct SplitArgs {
 /// the view parser or clap to report.
 pub fn split_args(args: &[String]) -> SplitArgs {
     let mut out = SplitArgs::default();
+    let mut switches: Vec<bool> = RPICT_SWITCHES.iter().map(|s| s.2).collect();
+    let mut switched = vec![false; RPICT_SWITCHES.len()];
     let mut i = 0;
     while i < args.len() {
         let a = &args[i];
@@ -49,18 +75,55 @@ pub fn split_args(args: &[String]) -> SplitArgs {
             continue;
         }
         let word = a.strip_prefix('-').filter(|w| !w.starts_with('-'));
+        if let Some(k) = word.and_then(switch_index) {
+            let w = word.unwrap_or_default();
+            switches[k] = match w.as_bytes().last() {
+                Some(b'+') => true,
+                Some(b'-') => false,
+                _ => !switches[k],
+            };
+            switched[k] = true;
+            i += 1;
+            continue;
+        }
         match word.and_then(|w| RPICT_WORDS.iter().find(|(name, _)| *name == w)) {
             Some((name, _)) => out.rest.push(format!("--{name}")),
             None => out.rest.push(a.clone()),
         }
         i += 1;
     }
+    for (k, (_, name, _)) in RPICT_SWITCHES.iter().enumerate() {
+        if switched[k] {
+            let v = if switches[k] { "on" } else { "off" };
+            out.rest.push(format!("--{name}={v}"));
+        }
+    }
     out
 }
 
+/// Which switch `word` (without its dash) is, with or without `+`/`-`.
+fn switch_index(word: &str) -> Option<usize> {
+    let base = word.strip_suffix(['+', '-']).unwrap_or(word);
+    RPICT_SWITCHES.iter().position(|s| s.0 == base)
+}
+
+/// `on`/`off` values of rpict's switches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    On,
+    Off,
+}
+
+impl Switch {
+    pub fn on(self) -> bool {
+        self == Switch::On
+    }
+}
+
 const VIEW_HELP: &str = "\
-rpict's options of several letters are shown above as --pa, --ps, --pt, --pj;
-type them as rpict does (-pa, -ps, -pt, -pj) or in the long form.
+rpict's options of several letters are shown above in long form (--ps, --dj,
+--irradiance=on); type them as rpict does (-ps 1, -dj .5, -i, -dv-) or long.
+Not supported: -dr and -dp (mirrors are not virtual light sources yet).
 
 View options (rpict's, applied in the order given; later ones override):
   -vf FILE        read view options from a Radiance view file (VIEW= lines too)
@@ -112,6 +175,74 @@ pub struct RenderArgs {
     /// rpict -pj: pixel jitter, 0 (pixel centres) to 1 (anywhere in the pixel).
     #[arg(long = "pj", default_value_t = 0.67, value_name = "F")]
     pub pj: f64,
+
+    /// rpict -dj: source jitter, 0 (aim at partition centres) to 1.
+    #[arg(long = "dj", default_value_t = 0.0, value_name = "F")]
+    pub dj: f64,
+
+    /// rpict -ds: source subdivision ratio (largest partition over its distance; 0: off).
+    #[arg(long = "ds", default_value_t = 0.25, value_name = "F")]
+    pub ds: f64,
+
+    /// rpict -dt: direct threshold; weaker contributions are not shadow tested.
+    #[arg(long = "dt", default_value_t = 0.05, value_name = "F")]
+    pub dt: f64,
+
+    /// rpict -dc: direct certainty, 0 to 1.
+    #[arg(long = "dc", default_value_t = 0.5, value_name = "F")]
+    pub dc: f64,
+
+    /// rpict -dr: source relays through mirrors. NOT SUPPORTED: mirrors are
+    /// not virtual sources yet; only the default is accepted.
+    #[arg(long = "dr", default_value_t = 1, value_name = "N")]
+    pub dr: i32,
+
+    /// rpict -dp: virtual source pretest density. NOT SUPPORTED (see -dr);
+    /// accepted and ignored.
+    #[arg(long = "dp", default_value_t = 512, value_name = "N")]
+    pub dp: i32,
+
+    /// rpict -dv: light sources visible to view rays (`-dv+`/`-dv-`; `-dv` toggles).
+    #[arg(long = "dv", value_enum, default_value = "on", value_name = "on|off")]
+    pub dv: Switch,
+
+    /// rpict -i: irradiance mode, pixels give irradiance (`-i+`/`-i-`; `-i` toggles).
+    #[arg(
+        long = "irradiance",
+        value_enum,
+        default_value = "off",
+        value_name = "on|off"
+    )]
+    pub irradiance: Switch,
+
+    /// rpict -bv: back faces visible (`-bv+`/`-bv-`; `-bv` toggles).
+    #[arg(long = "bv", value_enum, default_value = "on", value_name = "on|off")]
+    pub bv: Switch,
+
+    /// rpict -st: specular threshold; rough specular at or below it is not sampled.
+    #[arg(long = "st", default_value_t = 0.15, value_name = "F")]
+    pub st: f64,
+
+    /// rpict -ss: specular sampling (below 1: jitter of one sample; above: samples).
+    #[arg(long = "ss", default_value_t = 1.0, value_name = "F")]
+    pub ss: f64,
+
+    /// rpict -lr: maximum reflection depth; negative: Russian roulette with |N| as limit.
+    #[arg(
+        long = "lr",
+        default_value_t = 7,
+        value_name = "N",
+        allow_hyphen_values = true
+    )]
+    pub lr: i32,
+
+    /// rpict -lw: minimum ray weight.
+    #[arg(long = "lw", default_value_t = 1e-3, value_name = "F")]
+    pub lw: f64,
+
+    /// rpict -av R G B: ambient value, the constant indirect radiance.
+    #[arg(long = "av", num_args = 3, value_names = ["R", "G", "B"], default_values_t = [0.0, 0.0, 0.0])]
+    pub av: Vec<f64>,
 
     /// rpict -t: report progress to standard error every N seconds (0: never).
     #[arg(short = 't', default_value_t = 0, value_name = "SECONDS")]

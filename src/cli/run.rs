@@ -3,7 +3,9 @@
 
 use super::args::RenderArgs;
 use super::stats::{RenderStats, Reporter};
+use crate::color::Color;
 use crate::image::{self, Image};
+use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
 use crate::raytrace::take_counts;
 use crate::render::{FrameRays, Renderer};
@@ -50,6 +52,43 @@ fn build_view(view_args: &[String]) -> Result<View, RenderError> {
     Ok(view)
 }
 
+/// The shading options, from rpict's option words.
+fn render_options(args: &RenderArgs) -> Result<RenderOptions, RenderError> {
+    if args.dr != 1 {
+        return Err(RenderError::Usage(format!(
+            "-dr {} is not supported: mirrors are not virtual light sources yet",
+            args.dr
+        )));
+    }
+    for (name, v) in [("-dj", args.dj), ("-dc", args.dc)] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(RenderError::Usage(format!("{name} {v} is outside 0 to 1")));
+        }
+    }
+    let av = Color::new(args.av[0], args.av[1], args.av[2]);
+    if !av.is_finite() || av.min_element() < 0.0 {
+        return Err(RenderError::Usage(format!(
+            "-av {av} must be finite and not negative"
+        )));
+    }
+    Ok(RenderOptions {
+        dj: args.dj,
+        ds: args.ds,
+        dt: args.dt,
+        dc: args.dc,
+        dr: args.dr,
+        dp: args.dp,
+        dv: args.dv.on(),
+        st: args.st,
+        ss: args.ss,
+        lr: args.lr,
+        lw: args.lw,
+        av,
+        irradiance: args.irradiance.on(),
+        bv: args.bv.on(),
+    })
+}
+
 /// A progress bar on a terminal, nothing on a pipe.
 fn progress_bar(args: &RenderArgs, bars: u64) -> ProgressBar {
     if args.no_progress || !std::io::stderr().is_terminal() {
@@ -83,7 +122,7 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
     for w in &loaded.warnings {
         eprintln!("render: warning: {w}");
     }
-    let renderer = Renderer::new(loaded.scene)?;
+    let renderer = Renderer::new(loaded.scene, render_options(args)?)?;
     let (width, height) = view.fit_resolution(args.xres, args.yres, args.pixel_aspect);
     if width == 0 || height == 0 {
         return Err(RenderError::Usage(format!(
