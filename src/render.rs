@@ -195,3 +195,42 @@ impl PixelSource for FrameRays<'_> {
         }
     }
 }
+
+/// A rendered frame and what it cost.
+pub struct FrameResult {
+    pub image: crate::image::Image,
+    pub counts: crate::raytrace::RayCounts,
+    /// Pixels that were NaN or infinite and were written as 0.
+    pub nonfinite: u64,
+}
+
+/// Renders a whole frame on this thread with rpict's sampling, scanbar by
+/// scanbar through the same piece code the distributed strategies use;
+/// `progress(bars_done, bars, counts_so_far)` is called after each bar.
+pub fn render_frame(
+    rays: &FrameRays,
+    params: &crate::pict::PictParams,
+    mut progress: impl FnMut(usize, usize, &crate::raytrace::RayCounts),
+) -> FrameResult {
+    use crate::pict;
+    let _ = crate::raytrace::take_counts();
+    let bars = pict::scanbars(params);
+    let mut memo = pict::Memo::new();
+    let mut image = crate::image::Image::new(params.width as usize, params.height as usize);
+    let mut above = None;
+    let mut counts = crate::raytrace::RayCounts::default();
+    let mut nonfinite = 0;
+    for b in 0..bars.len() {
+        let out = pict::render_bars(params, b..b + 1, above.as_ref(), rays, &mut memo);
+        nonfinite += out.paste(&mut image);
+        above = Some(out.bottom);
+        counts.merge(&crate::raytrace::take_counts());
+        progress(b + 1, bars.len(), &counts);
+    }
+    nonfinite += counts.nonfinite;
+    FrameResult {
+        image,
+        counts,
+        nonfinite,
+    }
+}

@@ -27,6 +27,7 @@ const RPICT_WORDS: &[(&str, usize)] = &[
     ("lr", 1),
     ("lw", 1),
     ("av", 3),
+    ("ab", 1),
 ];
 
 /// rpict's boolean switches, their clap names and defaults: `-dv` alone
@@ -239,6 +240,11 @@ pub struct RenderArgs {
     /// rpict -lw: minimum ray weight.
     #[arg(long = "lw", default_value_t = 1e-3, value_name = "F")]
     pub lw: f64,
+
+    /// rpict -ab: ambient bounces. Only 0 for now: the ambient cache is not
+    /// built yet, so indirect light is the constant -av.
+    #[arg(long = "ab", default_value_t = 0, value_name = "N")]
+    pub ab: u32,
 
     /// rpict -av R G B: ambient value, the constant indirect radiance.
     #[arg(long = "av", num_args = 3, value_names = ["R", "G", "B"], default_values_t = [0.0, 0.0, 0.0])]

@@ -4,11 +4,10 @@
 use super::args::RenderArgs;
 use super::stats::{RenderStats, Reporter};
 use crate::color::Color;
-use crate::image::{self, Image};
+use crate::image;
 use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
-use crate::raytrace::take_counts;
-use crate::render::{FrameRays, Renderer};
+use crate::render::{render_frame, FrameRays, FrameResult, Renderer};
 use crate::scene::{self, LoadOptions};
 use crate::view::View;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -58,6 +57,12 @@ fn render_options(args: &RenderArgs) -> Result<RenderOptions, RenderError> {
         return Err(RenderError::Usage(format!(
             "-dr {} is not supported: mirrors are not virtual light sources yet",
             args.dr
+        )));
+    }
+    if args.ab != 0 {
+        return Err(RenderError::Usage(format!(
+            "-ab {} is not supported yet: indirect light is the constant -av (use -ab 0)",
+            args.ab
         )));
     }
     for (name, v) in [("-dj", args.dj), ("-dc", args.dc)] {
@@ -144,24 +149,18 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         frame: 0,
     };
 
-    let bars = pict::scanbars(&params);
-    let pb = progress_bar(args, bars.len() as u64);
+    let pb = progress_bar(args, pict::scanbars(&params).len() as u64);
     let mut reporter = Reporter::new(args.report_interval);
-    let mut memo = pict::Memo::new();
-    let mut img = Image::new(width as usize, height as usize);
-    let mut above = None;
-    let mut counts = crate::raytrace::RayCounts::default();
-    let mut nonfinite = 0;
-    for b in 0..bars.len() {
-        let out = pict::render_bars(&params, b..b + 1, above.as_ref(), &rays, &mut memo);
-        nonfinite += out.paste(&mut img);
-        above = Some(out.bottom);
-        counts.merge(&take_counts());
-        pb.inc(1);
-        reporter.maybe_report(counts.total(), (b + 1) as f64 / bars.len() as f64);
-    }
+    let FrameResult {
+        image: img,
+        counts,
+        nonfinite,
+    } = render_frame(&rays, &params, |done, bars, c| {
+        pb.set_position(done as u64);
+        reporter.maybe_report(c, done as f64 / bars as f64);
+    });
     pb.finish_and_clear();
-    reporter.finish(counts.total());
+    reporter.finish(&counts);
     if nonfinite > 0 {
         eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
     }

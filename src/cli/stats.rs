@@ -80,7 +80,7 @@ impl Reporter {
     }
 
     /// Prints a report line if the interval has passed since the last one.
-    pub fn maybe_report(&mut self, rays: u64, fraction_done: f64) {
+    pub fn maybe_report(&mut self, rays: &RayCounts, fraction_done: f64) {
         if self.interval <= 0.0 {
             return;
         }
@@ -92,7 +92,7 @@ impl Reporter {
     }
 
     /// The final report, printed when reporting is on.
-    pub fn finish(&self, rays: u64) {
+    pub fn finish(&self, rays: &RayCounts) {
         if self.interval > 0.0 {
             let now = self.start.elapsed().as_secs_f64();
             eprintln!("{}", report_line(rays, 1.0, now));
@@ -100,10 +100,17 @@ impl Reporter {
     }
 }
 
-/// One report line in rpict's manner: rays, percentage and time.
-pub fn report_line(rays: u64, fraction_done: f64, wall_s: f64) -> String {
+/// One report line in rpict's manner: rays (by kind), percentage and time.
+pub fn report_line(c: &RayCounts, fraction_done: f64, wall_s: f64) -> String {
     format!(
-        "render: {rays} rays, {:.2}% after {:.3}u {:.4}r hours",
+        "render: {} rays ({} primary, {} shadow, {} specular, {} transmitted, {} ambient), \
+         {:.2}% after {:.3}u {:.4}r hours",
+        c.total(),
+        c.primary,
+        c.shadow,
+        c.specular,
+        c.transmitted,
+        c.ambient,
         100.0 * fraction_done,
         process_cpu_seconds() / 3600.0,
         wall_s / 3600.0

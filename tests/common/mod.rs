@@ -1,0 +1,71 @@
+//! Helpers shared by the end-to-end tests: load a shipped scene, render a
+//! view of it through the library, and find Radiance's peer binaries.
+#![allow(dead_code)]
+
+use radfarm::material::RenderOptions;
+use radfarm::pict::PictParams;
+use radfarm::render::{render_frame, FrameRays, FrameResult, Renderer};
+use radfarm::scene::{load_files, LoadOptions};
+use radfarm::view::View;
+use std::path::{Path, PathBuf};
+
+/// The path of a file in the repository.
+pub fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Loads scene files (repository paths) into a renderer.
+pub fn load(scenes: &[&str], opts: RenderOptions) -> Renderer {
+    let paths: Vec<PathBuf> = scenes.iter().map(|s| repo(s)).collect();
+    let loaded = load_files(&paths, &LoadOptions::default()).expect("scene loads");
+    Renderer::new(loaded.scene, opts).expect("scene builds")
+}
+
+/// A view file of the repository, set up.
+pub fn view(vf: &str) -> View {
+    View::from_file(&repo(vf)).expect("view file")
+}
+
+/// Renders a view sequentially at `x` by `y` (fitted to the view) with
+/// `-ps ps -pj jitter`.
+pub fn render(r: &Renderer, v: &View, x: u32, y: u32, ps: u32, jitter: f64) -> FrameResult {
+    let (width, height) = v.fit_resolution(x, y, 1.0);
+    let rays = FrameRays {
+        renderer: r,
+        view: v,
+        width,
+        height,
+        jitter,
+        frame: 0,
+    };
+    let params = PictParams {
+        width,
+        height,
+        ps,
+        pt: 0.05,
+    };
+    render_frame(&rays, &params, |_, _, _| {})
+}
+
+/// The directory of Radiance's binaries from `../shared/tools/radiance-peer`
+/// (installed into `target/radiance` on first use), or `None` when
+/// `../shared` is absent (then the caller says it skips).
+pub fn radiance_bin() -> Option<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tool = root.join("../shared/tools/radiance-peer");
+    if !tool.exists() {
+        eprintln!("skipped: {} is absent", tool.display());
+        return None;
+    }
+    let dir = root.join("target/radiance");
+    if !dir.join("bin/rpict").exists() {
+        let ok = std::process::Command::new("bash")
+            .arg(&tool)
+            .arg(&dir)
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false);
+        assert!(ok, "radiance-peer failed to install into {}", dir.display());
+    }
+    Some(dir.join("bin"))
+}
