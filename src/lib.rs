@@ -8,6 +8,7 @@
 //! (rpict.c), and `cli` the `render` command.
 
 pub mod accel;
+pub mod ambient;
 pub mod cli;
 pub mod color;
 pub mod image;
