@@ -43,7 +43,11 @@ fn frexp(v: f64) -> (f64, i32) {
     if v == 0.0 || !v.is_finite() {
         return (v, 0);
     }
-    let (v, bias) = if v.abs() < f64::MIN_POSITIVE { (v * 2f64.powi(54), -54) } else { (v, 0) };
+    let (v, bias) = if v.abs() < f64::MIN_POSITIVE {
+        (v * 2f64.powi(54), -54)
+    } else {
+        (v, 0)
+    };
     let bits = v.to_bits();
     let exp = ((bits >> 52) & 0x7ff) as i32 - 1022;
     let m = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
@@ -95,8 +99,17 @@ pub(crate) fn encode_record(r: &AmbientRecord) -> [u8; RECORD_SIZE] {
 pub(crate) fn decode_record(b: &[u8; RECORD_SIZE], magic: u16) -> Option<AmbientRecord> {
     let flt = |at: usize| get_flt(&b[at..at + 5]);
     let int = |at: usize| i32::from_be_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]]);
-    let (colour_at, rest) = if magic == MAGIC_V5 { (29, 33) } else { (63, 29) };
-    let c = from_rgbe([b[colour_at], b[colour_at + 1], b[colour_at + 2], b[colour_at + 3]]);
+    let (colour_at, rest) = if magic == MAGIC_V5 {
+        (29, 33)
+    } else {
+        (63, 29)
+    };
+    let c = from_rgbe([
+        b[colour_at],
+        b[colour_at + 1],
+        b[colour_at + 2],
+        b[colour_at + 3],
+    ]);
     let mut normal = decode_dir(int(21));
     let mut up = decode_dir(int(25));
     // Direction codes are accurate to 1e-4; make the frame exact again.
@@ -144,32 +157,53 @@ fn capdate(secs: i64) -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}:{m:02}:{d:02} {:02}:{:02}:{:02}", rem / 3600, rem / 60 % 60, rem % 60)
+    format!(
+        "{y:04}:{m:02}:{d:02} {:02}:{:02}:{:02}",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
 }
 
 fn io_err(path: &str) -> impl Fn(std::io::Error) -> AmbientError + '_ {
-    move |source| AmbientError::Io { path: path.to_string(), source }
+    move |source| AmbientError::Io {
+        path: path.to_string(),
+        source,
+    }
 }
 
 fn bad(path: &str, reason: impl Into<String>) -> AmbientError {
-    AmbientError::BadFile { path: path.to_string(), reason: reason.into() }
+    AmbientError::BadFile {
+        path: path.to_string(),
+        reason: reason.into(),
+    }
 }
 
 /// Splits a file into header, magic number and the offset of the first
 /// record, checking `FORMAT=` and `NCOMP=`.
 fn parse_header<'a>(path: &str, data: &'a [u8]) -> Result<(&'a str, u16, usize), AmbientError> {
-    let end = data.windows(2).position(|w| w == b"\n\n").ok_or_else(|| bad(path, "no end of header"))?;
-    let header = std::str::from_utf8(&data[..end + 1]).map_err(|_| bad(path, "header is not text"))?;
+    let end = data
+        .windows(2)
+        .position(|w| w == b"\n\n")
+        .ok_or_else(|| bad(path, "no end of header"))?;
+    let header =
+        std::str::from_utf8(&data[..end + 1]).map_err(|_| bad(path, "header is not text"))?;
     let mut format_ok = false;
     for line in header.lines() {
         if let Some(f) = line.strip_prefix("FORMAT=") {
             if f.trim() != FORMAT {
-                return Err(bad(path, format!("format \"{}\" is not {FORMAT}", f.trim())));
+                return Err(bad(
+                    path,
+                    format!("format \"{}\" is not {FORMAT}", f.trim()),
+                ));
             }
             format_ok = true;
         } else if let Some(n) = line.strip_prefix("NCOMP=") {
             if n.trim() != "3" {
-                return Err(bad(path, format!("{} colour components (only 3 supported)", n.trim())));
+                return Err(bad(
+                    path,
+                    format!("{} colour components (only 3 supported)", n.trim()),
+                ));
             }
         }
     }
@@ -177,10 +211,15 @@ fn parse_header<'a>(path: &str, data: &'a [u8]) -> Result<(&'a str, u16, usize),
         return Err(bad(path, format!("no FORMAT={FORMAT} line")));
     }
     let at = end + 2;
-    let m = data.get(at..at + 2).ok_or_else(|| bad(path, "no magic number"))?;
+    let m = data
+        .get(at..at + 2)
+        .ok_or_else(|| bad(path, "no magic number"))?;
     let magic = u16::from_be_bytes([m[0], m[1]]);
     if magic != MAGIC && magic != MAGIC_V5 {
-        return Err(bad(path, format!("magic number {magic}, expected {MAGIC} or {MAGIC_V5}")));
+        return Err(bad(
+            path,
+            format!("magic number {magic}, expected {MAGIC} or {MAGIC_V5}"),
+        ));
     }
     Ok((header, magic, at + 2))
 }
@@ -196,7 +235,9 @@ pub fn read_ambient_file(path: &str) -> Result<AmbientFile, AmbientError> {
     let mut chunks = data[start..].chunks(RECORD_SIZE);
     let mut dropped = 0;
     for chunk in chunks.by_ref() {
-        let rec = <&[u8; RECORD_SIZE]>::try_from(chunk).ok().and_then(|b| decode_record(b, magic));
+        let rec = <&[u8; RECORD_SIZE]>::try_from(chunk)
+            .ok()
+            .and_then(|b| decode_record(b, magic));
         match rec {
             Some(r) => records.push(r),
             None => {
@@ -207,9 +248,15 @@ pub fn read_ambient_file(path: &str) -> Result<AmbientFile, AmbientError> {
     }
     dropped += chunks.count();
     if dropped > 0 {
-        tracing::warn!("ignoring last {dropped} values in ambient file \"{path}\" (truncated or corrupted)");
+        tracing::warn!(
+            "ignoring last {dropped} values in ambient file \"{path}\" (truncated or corrupted)"
+        );
     }
-    Ok(AmbientFile { header: header.to_string(), records, dropped })
+    Ok(AmbientFile {
+        header: header.to_string(),
+        records,
+        dropped,
+    })
 }
 
 /// Writes a whole ambient file: header for `params` and `scene`, magic
@@ -237,15 +284,23 @@ impl AmbientFileWriter {
     pub fn create(path: &str, params: &AmbientParams, scene: &str) -> Result<Self, AmbientError> {
         let f = std::fs::File::create(path).map_err(io_err(path))?;
         let mut out = BufWriter::new(f);
-        out.write_all(header_text(params, scene).as_bytes()).map_err(io_err(path))?;
+        out.write_all(header_text(params, scene).as_bytes())
+            .map_err(io_err(path))?;
         out.write_all(&MAGIC.to_be_bytes()).map_err(io_err(path))?;
-        Ok(AmbientFileWriter { out, path: path.to_string() })
+        Ok(AmbientFileWriter {
+            out,
+            path: path.to_string(),
+        })
     }
 
     /// Opens an existing Radiance 6 file to append to, after checking its
     /// header; a partial last record is cut off first.
     pub fn append(path: &str) -> Result<Self, AmbientError> {
-        let mut f = std::fs::OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path))?;
+        let mut f = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(path)
+            .map_err(io_err(path))?;
         let mut data = Vec::new();
         f.read_to_end(&mut data).map_err(io_err(path))?;
         let (_, magic, start) = parse_header(path, &data)?;
@@ -254,13 +309,19 @@ impl AmbientFileWriter {
         }
         let whole = start + (data.len() - start) / RECORD_SIZE * RECORD_SIZE;
         f.set_len(whole as u64).map_err(io_err(path))?;
-        f.seek(SeekFrom::Start(whole as u64)).map_err(io_err(path))?;
-        Ok(AmbientFileWriter { out: BufWriter::new(f), path: path.to_string() })
+        f.seek(SeekFrom::Start(whole as u64))
+            .map_err(io_err(path))?;
+        Ok(AmbientFileWriter {
+            out: BufWriter::new(f),
+            path: path.to_string(),
+        })
     }
 
     /// Writes one record.
     pub fn write(&mut self, r: &AmbientRecord) -> Result<(), AmbientError> {
-        self.out.write_all(&encode_record(r)).map_err(io_err(&self.path))
+        self.out
+            .write_all(&encode_record(r))
+            .map_err(io_err(&self.path))
     }
 
     /// Flushes what was written to the file.

@@ -172,7 +172,11 @@ impl AmbientCache {
         if !self.insert(rec) {
             return false;
         }
-        let sub = self.subscriber.read().unwrap_or_else(|e| e.into_inner()).clone();
+        let sub = self
+            .subscriber
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
         if let Some(f) = sub {
             f(&rec);
         }
@@ -209,9 +213,11 @@ impl AmbientCache {
         let b = bright(rec.value);
         if b > FTINY {
             let l = b.ln();
-            let _ = self.log_sum.fetch_update(Ordering::AcqRel, Ordering::Acquire, |bits| {
-                Some((f64::from_bits(bits) + l).to_bits())
-            });
+            let _ = self
+                .log_sum
+                .fetch_update(Ordering::AcqRel, Ordering::Acquire, |bits| {
+                    Some((f64::from_bits(bits) + l).to_bits())
+                });
             self.log_count.fetch_add(1, Ordering::AcqRel);
         }
         let mut node = &self.root;
@@ -220,7 +226,9 @@ impl AmbientCache {
         let mut depth = 0;
         while s * (OCTSCALE / 2.0) > rec.radii[1] * self.accuracy && depth < MAX_DEPTH {
             depth += 1;
-            let kids = node.kids.get_or_init(|| Box::new(std::array::from_fn(|_| Node::new())));
+            let kids = node
+                .kids
+                .get_or_init(|| Box::new(std::array::from_fn(|_| Node::new())));
             s *= 0.5;
             let mut branch = 0;
             for i in 0..3 {

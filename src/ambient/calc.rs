@@ -30,12 +30,20 @@ impl AmbientCalc {
     /// A calculation over the scene cube (`origin`, `params.scene_size`).
     pub fn new(params: AmbientParams, origin: DVec3) -> Self {
         let cache = AmbientCache::new(origin, params.scene_size, params.acc());
-        AmbientCalc { params, cache, hits: AtomicU64::new(0), computed: AtomicU64::new(0) }
+        AmbientCalc {
+            params,
+            cache,
+            hits: AtomicU64::new(0),
+            computed: AtomicU64::new(0),
+        }
     }
 
     /// (cache hits, values computed) so far.
     pub fn counts(&self) -> (u64, u64) {
-        (self.hits.load(Ordering::Relaxed), self.computed.load(Ordering::Relaxed))
+        (
+            self.hits.load(Ordering::Relaxed),
+            self.computed.load(Ordering::Relaxed),
+        )
     }
 
     /// The ambient contribution at a diffuse hit: `reflectance` (the
@@ -58,7 +66,8 @@ impl AmbientCalc {
         }
         if !p.caching() {
             self.computed.fetch_add(1, Ordering::Relaxed);
-            return compute_value(p, q, reflectance, key, tracer).unwrap_or_else(|| self.dumb(reflectance));
+            return compute_value(p, q, reflectance, key, tracer)
+                .unwrap_or_else(|| self.dumb(reflectance));
         }
         if let Some((v, _)) = self.cache.lookup_with(q, p, |r, d| tracer.occluded(r, d)) {
             self.hits.fetch_add(1, Ordering::Relaxed);

@@ -100,18 +100,34 @@ fn record_from(params: &AmbientParams, mut h: Hemi, q: &AmbientQuery, wt: f64) -
     let value = h.acol / AVGREFL;
     let n2 = (h.ns * h.ns) as f64;
     let b = bright(h.acol);
-    let (scale, k, with_grads) = if b > FTINY { (0.99 * n2 / b, 0.01, true) } else { (0.0, 1.0, false) };
+    let (scale, k, with_grads) = if b > FTINY {
+        (0.99 * n2 / b, 0.01, true)
+    } else {
+        (0.0, 1.0, false)
+    };
     for s in &mut h.sa {
         s.y = bright(s.v) * scale + k;
     }
     let (hess, grad) = hessian_and_gradient(&h);
     let mut uv = [h.ux, h.uy];
     let ra = eigen_radii(&mut uv, &hess).unwrap_or([params.max_radius(); 2]);
-    let mut pg = if with_grads { [grad.dot(uv[0]), grad.dot(uv[1])] } else { [0.0; 2] };
-    let dg = if with_grads { dir_gradient(&h, &uv) } else { [0.0; 2] };
+    let mut pg = if with_grads {
+        [grad.dot(uv[0]), grad.dot(uv[1])]
+    } else {
+        [0.0; 2]
+    };
+    let dg = if with_grads {
+        dir_gradient(&h, &uv)
+    } else {
+        [0.0; 2]
+    };
     let ra = clamp_radii(params, ra, pg, wt);
     let acc = params.acc();
-    let crl = if with_grads { corral(&h, &uv, ra[0] * acc, ra[1] * acc, params.min_radius(), acc) } else { 0 };
+    let crl = if with_grads {
+        corral(&h, &uv, ra[0] * acc, ra[1] * acc, params.min_radius(), acc)
+    } else {
+        0
+    };
     let d = pg[0] * pg[0] * ra[0] * ra[0] + pg[1] * pg[1] * ra[1] * ra[1];
     if d > 1.0 {
         let f = 1.0 / d.sqrt();
@@ -153,10 +169,15 @@ pub fn compute_record(
     }
     let wt = wt.clamp(f64::MIN_POSITIVE, 1.0);
     let rcol = Color::splat(AVGREFL);
-    let Some((h, extra)) = sample_hemisphere(params, q.pos, q.normal, q.level, q.weight, rcol, wt, key, tracer) else {
+    let Some((h, extra)) = sample_hemisphere(
+        params, q.pos, q.normal, q.level, q.weight, rcol, wt, key, tracer,
+    ) else {
         return (Computed::Failed, SampleCounts::default());
     };
-    let counts = SampleCounts { divisions: (h.ns * h.ns) as u32, super_samples: extra };
+    let counts = SampleCounts {
+        divisions: (h.ns * h.ns) as u32,
+        super_samples: extra,
+    };
     if h.sample_ok < 0 || h.ns < MINADIV {
         return (Computed::ValueOnly(h.acol / AVGREFL), counts);
     }
@@ -174,7 +195,17 @@ pub fn compute_value(
     key: RandomKey,
     tracer: &mut impl AmbientTracer,
 ) -> Option<Color> {
-    let (h, _) = sample_hemisphere(params, q.pos, q.normal, q.level, q.weight, reflectance, q.weight, key, tracer)?;
+    let (h, _) = sample_hemisphere(
+        params,
+        q.pos,
+        q.normal,
+        q.level,
+        q.weight,
+        reflectance,
+        q.weight,
+        key,
+        tracer,
+    )?;
     let mut acol = h.acol;
     let textured = q.normal.dot(q.shading_normal) < 0.9999;
     if textured && h.sample_ok > 0 && h.ns >= MINADIV {

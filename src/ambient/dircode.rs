@@ -88,7 +88,11 @@ mod tests {
             worst = worst.max(v.angle_between(w));
         }
         // dircode.c: maximum error 0.0058 degrees.
-        assert!(worst.to_degrees() < 0.006, "worst {} degrees", worst.to_degrees());
+        assert!(
+            worst.to_degrees() < 0.006,
+            "worst {} degrees",
+            worst.to_degrees()
+        );
         for v in [DVec3::X, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z] {
             assert_eq!(decode_dir(encode_dir(v)), v);
         }
@@ -100,6 +104,9 @@ mod tests {
         // +z: the two small components are 0, z the largest, x <= y.
         assert_eq!(encode_dir(DVec3::Z), F1X);
         // -x: negative-x flag, |x| largest of x and y, z below it.
-        assert_eq!(encode_dir(DVec3::NEG_X), FXNEG | F2Z | 0 << F2SFT | 0 << F1SFT);
+        assert_eq!(
+            encode_dir(DVec3::NEG_X),
+            FXNEG | F2Z | 0 << F2SFT | 0 << F1SFT
+        );
     }
 }

@@ -76,10 +76,20 @@ pub(crate) fn square_to_disk(sx: f64, sy: f64) -> (f64, f64) {
 /// A random unit vector perpendicular to `n` (fvect.c's
 /// `getperpendicular` with randomisation).
 pub(crate) fn perpendicular(n: DVec3, key: RandomKey) -> DVec3 {
-    const ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    const ORDERS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
     let mut v1 = DVec3::new(0.5 - key.get(0), 0.5 - key.get(1), 0.5 - key.get(2));
     let ord = ORDERS[((key.get(3) * 6.0) as usize).min(5)];
-    let i = (0..3).rev().find(|&i| n[ord[i]].abs() < 0.6).unwrap_or(ord[0]);
+    let i = (0..3)
+        .rev()
+        .find(|&i| n[ord[i]].abs() < 0.6)
+        .unwrap_or(ord[0]);
     v1[ord[i]] = 1.0;
     v1.cross(n).normalize()
 }
@@ -112,14 +122,27 @@ impl Hemi {
 
     /// Traces sample `n` of division (i, j) (`ambsample`); false when the
     /// ray could not be traced.
-    pub(crate) fn sample(&mut self, tracer: &mut impl AmbientTracer, i: usize, j: usize, n: u32) -> bool {
+    pub(crate) fn sample(
+        &mut self,
+        tracer: &mut impl AmbientTracer,
+        i: usize,
+        j: usize,
+        n: u32,
+    ) -> bool {
         let idx = self.at(i, j);
         let key = self.key.child(1 + idx as u64).child(u64::from(n));
-        let rw = if self.caching { AVGREFL } else { self.acoef.max_element().min(1.0) };
+        let rw = if self.caching {
+            AVGREFL
+        } else {
+            self.acoef.max_element().min(1.0)
+        };
         let (mut s0, mut s1) = (key.get(0), key.get(1));
         let mut tries = 0;
         let dir = loop {
-            let (x, y) = square_to_disk((j as f64 + s1) / self.ns as f64, (i as f64 + s0) / self.ns as f64);
+            let (x, y) = square_to_disk(
+                (j as f64 + s1) / self.ns as f64,
+                (i as f64 + s0) / self.ns as f64,
+            );
             let zd = (1.0 - x * x - y * y).max(0.0).sqrt();
             let dir = (self.ux * x + self.uy * y + self.normal * zd).normalize();
             if n != 0 || tries >= 64 || !self.collides(i, j, dir) {
@@ -138,7 +161,11 @@ impl Hemi {
         let Some((radiance, dist)) = tracer.trace_sample(&s) else {
             return false;
         };
-        let zd = if dist.is_nan() { FHUGE } else { dist.min(FHUGE) };
+        let zd = if dist.is_nan() {
+            FHUGE
+        } else {
+            dist.min(FHUGE)
+        };
         if zd <= FTINY {
             return false;
         }

@@ -39,7 +39,15 @@ fn edge(h: &Hemi, n0: usize, n1: usize) -> Edge {
     let i1 = cosang.acos() * rdot_cp.sqrt();
     let i2 = (e_i.dot(r_i1) * rdot_r1 - dot_er * rdot_r + dot_e * i1) * 0.5 * rdot_cp;
     let j2 = (0.5 * (rdot_r - rdot_r1) - dot_er * i2) / dot_e;
-    Edge { r_i, r_i1, e_i, rcp, ri2_ej2: r_i * i2 + e_i * j2, i1, i2 }
+    Edge {
+        r_i,
+        r_i1,
+        e_i,
+        rcp,
+        ri2_ej2: r_i * i2 + e_i * j2,
+        i1,
+        i2,
+    }
 }
 
 /// The symmetric matrix `a bᵀ + b aᵀ` (`compose_matrix`).
@@ -59,7 +67,8 @@ fn edge_hessian(f: &Edge, nrm: DVec3) -> Mat3 {
     let d2 = 1.0 / f.r_i1.length_squared();
     let d3 = 1.0 / f.e_i.length_squared();
     let d4 = f.e_i.dot(f.r_i);
-    let i3 = (f.e_i.dot(f.r_i1) * d2 * d2 - d4 * d1 * d1 + 3.0 / d3 * f.i2) / (4.0 * f.rcp.length_squared());
+    let i3 = (f.e_i.dot(f.r_i1) * d2 * d2 - d4 * d1 * d1 + 3.0 / d3 * f.i2)
+        / (4.0 * f.rcp.length_squared());
     let j3 = 0.25 * d3 * (d1 * d1 - d2 * d2) - d4 * d3 * i3;
     let k3 = d3 * (f.i2 - i3 / d1 - 2.0 * d4 * j3);
     let m1 = compose(nrm.cross(f.e_i), f.ri2_ej2);
@@ -104,7 +113,11 @@ fn add3(acc: &mut Mat3, a: &Mat3, b: &Mat3, c: &Mat3, w: f64) {
 fn back_value(h: &Hemi, n1: usize, n2: usize, n3: usize) -> f64 {
     let s = &h.sa;
     let far = if s[n1].d <= s[n2].d {
-        if s[n1].d <= s[n3].d { n1 } else { n3 }
+        if s[n1].d <= s[n3].d {
+            n1
+        } else {
+            n3
+        }
     } else if s[n2].d <= s[n3].d {
         n2
     } else {
@@ -167,9 +180,13 @@ pub(crate) fn hessian_and_gradient(h: &Hemi) -> (Mat3, DVec3) {
 /// radius first. `None` (use the largest radius) when an eigenvalue is
 /// zero.
 pub(crate) fn eigen_radii(uv: &mut [DVec3; 2], hess: &Mat3) -> Option<[f64; 2]> {
-    let mul = |v: DVec3| DVec3::new(hess[0].iter().zip(v.to_array()).map(|(a, b)| a * b).sum(),
-        hess[1].iter().zip(v.to_array()).map(|(a, b)| a * b).sum(),
-        hess[2].iter().zip(v.to_array()).map(|(a, b)| a * b).sum());
+    let mul = |v: DVec3| {
+        DVec3::new(
+            hess[0].iter().zip(v.to_array()).map(|(a, b)| a * b).sum(),
+            hess[1].iter().zip(v.to_array()).map(|(a, b)| a * b).sum(),
+            hess[2].iter().zip(v.to_array()).map(|(a, b)| a * b).sum(),
+        )
+    };
     let (a, b) = (mul(uv[0]), mul(uv[1]));
     let h2 = [[uv[0].dot(a), uv[0].dot(b)], [uv[1].dot(a), uv[1].dot(b)]];
     let tr = h2[0][0] + h2[1][1];
@@ -214,7 +231,14 @@ pub(crate) fn dir_gradient(h: &Hemi, uv: &[DVec3; 2]) -> [f64; 2] {
 /// Sectors of the tangent plane where a sample hit an occluder inside the
 /// record's ellipse (`ambcorral`): 32 flag bits, or 0 when the hemisphere
 /// is coarse or the ceiling low.
-pub(crate) fn corral(h: &Hemi, uv: &[DVec3; 2], r0: f64, r1: f64, min_radius: f64, acc: f64) -> u32 {
+pub(crate) fn corral(
+    h: &Hemi,
+    uv: &[DVec3; 2],
+    r0: f64,
+    r1: f64,
+    min_radius: f64,
+    acc: f64,
+) -> u32 {
     let ns = h.ns;
     if ns < 8 {
         return 0;

@@ -33,7 +33,13 @@ pub struct AmbientQuery {
 impl AmbientQuery {
     /// A query with the shading normal equal to the surface normal.
     pub fn new(pos: DVec3, normal: DVec3, level: u32, weight: f64) -> Self {
-        AmbientQuery { pos, normal, shading_normal: normal, level, weight }
+        AmbientQuery {
+            pos,
+            normal,
+            shading_normal: normal,
+            level,
+            weight,
+        }
     }
 }
 
@@ -44,7 +50,10 @@ pub(crate) fn extrapolate(av: &AmbientRecord, pos: DVec3, shading_normal: DVec3)
     let (u, v) = (av.up, av.v_dir());
     let mut d = 1.0;
     d += (pos - av.pos).dot(u * av.pos_gradient[0] + v * av.pos_gradient[1]);
-    d += av.normal.cross(shading_normal).dot(u * av.dir_gradient[0] + v * av.dir_gradient[1]);
+    d += av
+        .normal
+        .cross(shading_normal)
+        .dot(u * av.dir_gradient[0] + v * av.dir_gradient[1]);
     let d = d.clamp(0.05, 20.0);
     (d > 0.05).then(|| av.value * d)
 }
@@ -202,7 +211,13 @@ impl AmbientCache {
         if acc <= FTINY {
             return None;
         }
-        let mut sum = Sum { q, acc, min_radius: params.min_radius(), occluded, color: Color::ZERO };
+        let mut sum = Sum {
+            q,
+            acc,
+            min_radius: params.min_radius(),
+            occluded,
+            color: Color::ZERO,
+        };
         let w = sum.node(&self.root, self.origin, self.size);
         (w > FTINY).then(|| (sum.color / w, w))
     }

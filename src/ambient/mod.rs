@@ -24,9 +24,11 @@ mod record;
 pub use ambio::{read_ambient_file, write_ambient_file, AmbientFile, AmbientFileWriter};
 pub use cache::AmbientCache;
 pub use calc::AmbientCalc;
-pub use lookup::AmbientQuery;
-pub use compute::{compute_record, compute_value, facing, AmbientSample, AmbientTracer, Computed, SampleCounts};
+pub use compute::{
+    compute_record, compute_value, facing, AmbientSample, AmbientTracer, Computed, SampleCounts,
+};
 pub use dircode::{decode_dir, encode_dir};
+pub use lookup::AmbientQuery;
 pub use params::{AmbientList, AmbientParams};
 pub use record::AmbientRecord;
 

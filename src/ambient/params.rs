@@ -205,7 +205,10 @@ mod tests {
     #[test]
     fn rpict_defaults_and_radii() {
         let p = AmbientParams::for_scene(10.0);
-        assert_eq!((p.accuracy, p.resolution, p.divisions, p.super_samples), (0.2, 64, 512, 128));
+        assert_eq!(
+            (p.accuracy, p.resolution, p.divisions, p.super_samples),
+            (0.2, 64, 512, 128)
+        );
         assert!((p.min_radius() - 10.0 / 64.0).abs() < 1e-12);
         assert!((p.max_radius() - 2.0).abs() < 1e-12, "a fifth of the scene");
         let q = AmbientParams { resolution: 0, ..p };
@@ -226,15 +229,28 @@ mod tests {
         let f = dir.path().join("mods");
         std::fs::write(&f, "a b\n  c\n").unwrap();
         l.apply("aI", f.to_str().unwrap()).unwrap();
-        assert_eq!(l, AmbientList::Include(vec!["wall".into(), "a".into(), "b".into(), "c".into()]));
+        assert_eq!(
+            l,
+            AmbientList::Include(vec!["wall".into(), "a".into(), "b".into(), "c".into()])
+        );
         let e = l.apply("aE", "/nonexistent/x").unwrap_err().to_string();
-        assert!(e.starts_with("cannot open ambient exclude file \"/nonexistent/x\""), "{e}");
+        assert!(
+            e.starts_with("cannot open ambient exclude file \"/nonexistent/x\""),
+            "{e}"
+        );
     }
 
     #[test]
     fn header_options_as_c_printf() {
-        let p = AmbientParams { bounces: 1, accuracy: 0.1, ..Default::default() };
-        assert_eq!(p.header_options(), "-av 0 0 0 -aw 0 -ab 1 -aa 0.1 -ad 512 -as 128 -ar 64");
+        let p = AmbientParams {
+            bounces: 1,
+            accuracy: 0.1,
+            ..Default::default()
+        };
+        assert_eq!(
+            p.header_options(),
+            "-av 0 0 0 -aw 0 -ab 1 -aa 0.1 -ad 512 -as 128 -ar 64"
+        );
         assert_eq!(fmt_g(0.000123), "0.000123");
         assert_eq!(fmt_g(1.5e-7), "1.5e-07");
         assert_eq!(fmt_g(2.0), "2");

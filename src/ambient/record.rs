@@ -73,12 +73,21 @@ impl AmbientRecord {
     /// elsewhere (files, other clients) are checked before insertion.
     pub fn validate(&self) -> Result<(), AmbientError> {
         let bad = |what| Err(AmbientError::BadRecord(what));
-        if !self.pos.to_array().iter().all(|&c| finite_in(c, -FHUGE, FHUGE)) {
+        if !self
+            .pos
+            .to_array()
+            .iter()
+            .all(|&c| finite_in(c, -FHUGE, FHUGE))
+        {
             return bad("position not finite");
         }
         for (v, what) in [(self.normal, "normal"), (self.up, "u direction")] {
             if !v.is_finite() || (v.length() - 1.0).abs() > 1e-3 {
-                return bad(if what == "normal" { "normal not a unit vector" } else { "u direction not a unit vector" });
+                return bad(if what == "normal" {
+                    "normal not a unit vector"
+                } else {
+                    "u direction not a unit vector"
+                });
             }
         }
         if self.normal.dot(self.up).abs() > 1e-2 {
@@ -90,13 +99,22 @@ impl AmbientRecord {
         if !(self.weight > 0.0 && self.weight <= 1.0) {
             return bad("weight not in (0,1]");
         }
-        if !self.radii.iter().all(|&r| r.is_finite() && r > 0.0 && r < FHUGE) {
+        if !self
+            .radii
+            .iter()
+            .all(|&r| r.is_finite() && r > 0.0 && r < FHUGE)
+        {
             return bad("radius not in (0,FHUGE)");
         }
         if self.radii[0] > self.radii[1] + FTINY {
             return bad("radii out of order");
         }
-        if !self.value.to_array().iter().all(|&c| c.is_finite() && (0.0..FHUGE).contains(&c)) {
+        if !self
+            .value
+            .to_array()
+            .iter()
+            .all(|&c| c.is_finite() && (0.0..FHUGE).contains(&c))
+        {
             return bad("value negative or not finite");
         }
         let grads = self.pos_gradient.iter().chain(&self.dir_gradient);
@@ -138,21 +156,75 @@ mod tests {
         let ok = sample_record();
         assert!(ok.validate().is_ok());
         let cases: Vec<(AmbientRecord, &str)> = vec![
-            (AmbientRecord { pos: DVec3::new(f64::NAN, 0.0, 0.0), ..ok }, "position not finite"),
-            (AmbientRecord { normal: DVec3::new(0.0, 0.0, 2.0), ..ok }, "normal not a unit vector"),
-            (AmbientRecord { up: DVec3::ZERO, ..ok }, "u direction not a unit vector"),
-            (AmbientRecord { up: DVec3::Z, ..ok }, "u direction not perpendicular to normal"),
+            (
+                AmbientRecord {
+                    pos: DVec3::new(f64::NAN, 0.0, 0.0),
+                    ..ok
+                },
+                "position not finite",
+            ),
+            (
+                AmbientRecord {
+                    normal: DVec3::new(0.0, 0.0, 2.0),
+                    ..ok
+                },
+                "normal not a unit vector",
+            ),
+            (
+                AmbientRecord {
+                    up: DVec3::ZERO,
+                    ..ok
+                },
+                "u direction not a unit vector",
+            ),
+            (
+                AmbientRecord { up: DVec3::Z, ..ok },
+                "u direction not perpendicular to normal",
+            ),
             (AmbientRecord { level: 300, ..ok }, "level above 255"),
             (AmbientRecord { weight: 0.0, ..ok }, "weight not in (0,1]"),
             (AmbientRecord { weight: 1.5, ..ok }, "weight not in (0,1]"),
-            (AmbientRecord { radii: [0.0, 1.0], ..ok }, "radius not in (0,FHUGE)"),
-            (AmbientRecord { radii: [2.0, 1.0], ..ok }, "radii out of order"),
-            (AmbientRecord { value: Color::new(-1.0, 0.0, 0.0), ..ok }, "value negative or not finite"),
-            (AmbientRecord { value: Color::new(0.0, f64::INFINITY, 0.0), ..ok }, "value negative or not finite"),
-            (AmbientRecord { dir_gradient: [f64::NAN, 0.0], ..ok }, "gradient not finite"),
+            (
+                AmbientRecord {
+                    radii: [0.0, 1.0],
+                    ..ok
+                },
+                "radius not in (0,FHUGE)",
+            ),
+            (
+                AmbientRecord {
+                    radii: [2.0, 1.0],
+                    ..ok
+                },
+                "radii out of order",
+            ),
+            (
+                AmbientRecord {
+                    value: Color::new(-1.0, 0.0, 0.0),
+                    ..ok
+                },
+                "value negative or not finite",
+            ),
+            (
+                AmbientRecord {
+                    value: Color::new(0.0, f64::INFINITY, 0.0),
+                    ..ok
+                },
+                "value negative or not finite",
+            ),
+            (
+                AmbientRecord {
+                    dir_gradient: [f64::NAN, 0.0],
+                    ..ok
+                },
+                "gradient not finite",
+            ),
         ];
         for (rec, msg) in cases {
-            assert_eq!(rec.validate().unwrap_err().to_string(), format!("bad ambient record: {msg}"));
+            assert_eq!(
+                rec.validate().unwrap_err().to_string(),
+                format!("bad ambient record: {msg}")
+            );
         }
     }
 

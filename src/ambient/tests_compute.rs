@@ -24,7 +24,10 @@ pub(crate) fn tracer<F: FnMut(DVec3, DVec3) -> (Color, f64)>(f: F) -> FnTracer<F
 }
 
 fn params() -> AmbientParams {
-    AmbientParams { bounces: 1, ..AmbientParams::for_scene(10.0) }
+    AmbientParams {
+        bounces: 1,
+        ..AmbientParams::for_scene(10.0)
+    }
 }
 
 fn query() -> AmbientQuery {
@@ -41,7 +44,11 @@ fn record(c: Computed) -> AmbientRecord {
 /// Distance from the origin along `dir` to the plane x = `x` (infinite if
 /// the ray does not go there).
 fn to_wall(dir: DVec3, x: f64) -> f64 {
-    if dir.x > 1e-9 { x / dir.x } else { f64::INFINITY }
+    if dir.x > 1e-9 {
+        x / dir.x
+    } else {
+        f64::INFINITY
+    }
 }
 
 #[test]
@@ -50,31 +57,58 @@ fn uniform_radiance_gives_l_and_no_gradients() {
     let mut t = tracer(|_, _| (l, 2.0));
     let (c, counts) = compute_record(&params(), &query(), RandomKey::pixel(0, 1, 2, 3), &mut t);
     let r = record(c);
-    assert!((r.value - l).abs().max_element() < 1e-9, "value {:?}", r.value);
-    assert_eq!(counts.divisions, 23 * 23, "sqrt(512) + 0.5 divisions per axis");
+    assert!(
+        (r.value - l).abs().max_element() < 1e-9,
+        "value {:?}",
+        r.value
+    );
+    assert_eq!(
+        counts.divisions,
+        23 * 23,
+        "sqrt(512) + 0.5 divisions per axis"
+    );
     assert_eq!(counts.super_samples, 0, "divisions agree: no super-samples");
     assert_eq!(t.rays, 23 * 23);
     for g in r.pos_gradient.iter().chain(&r.dir_gradient) {
-        assert!(g.abs() < 0.25, "gradients {:?} {:?}", r.pos_gradient, r.dir_gradient);
+        assert!(
+            g.abs() < 0.25,
+            "gradients {:?} {:?}",
+            r.pos_gradient,
+            r.dir_gradient
+        );
     }
     assert!(r.validate().is_ok());
     assert!((r.normal - DVec3::Z).length() < 1e-12 && r.up.dot(DVec3::Z).abs() < 1e-9);
     // Shading multiplies by the reflectance.
     let calc = AmbientCalc::new(params(), DVec3::splat(-5.0));
     let mut t = tracer(|_, _| (l, 2.0));
-    let v = calc.multambient(&query(), Color::splat(0.7), None, RandomKey::pixel(0, 0, 0, 0), &mut t);
+    let v = calc.multambient(
+        &query(),
+        Color::splat(0.7),
+        None,
+        RandomKey::pixel(0, 0, 0, 0),
+        &mut t,
+    );
     assert!((v - l * 0.7).abs().max_element() < 1e-9, "{v:?}");
 }
 
 #[test]
 fn cosine_weighted_estimator_of_a_cosine_sky() {
     // L = cos(theta): the mean over a cosine-weighted hemisphere is 2/3.
-    let p = AmbientParams { divisions: 4096, super_samples: 0, ..params() };
+    let p = AmbientParams {
+        divisions: 4096,
+        super_samples: 0,
+        ..params()
+    };
     let mut t = tracer(|_, d: DVec3| (Color::splat(d.z), f64::INFINITY));
     let r = record(compute_record(&p, &query(), RandomKey::pixel(0, 5, 5, 0), &mut t).0);
     assert!((r.value.x - 2.0 / 3.0).abs() < 2e-3, "value {}", r.value.x);
     // An open sky: radii at the largest allowed (a fifth of the scene).
-    assert!((r.radii[1] - p.max_radius()).abs() < 1e-9, "radii {:?}", r.radii);
+    assert!(
+        (r.radii[1] - p.max_radius()).abs() < 1e-9,
+        "radii {:?}",
+        r.radii
+    );
 }
 
 #[test]
@@ -91,7 +125,12 @@ fn sharp_edge_gets_super_samples_and_smaller_radii() {
     assert!(ce.super_samples > 64, "super-samples {}", ce.super_samples);
     assert!(ce.super_samples <= 128, "at most -as {}", ce.super_samples);
     assert_eq!(edge.rays, 529 + ce.super_samples);
-    assert!(re.radii[0] < ru.radii[0], "edge {:?} uniform {:?}", re.radii, ru.radii);
+    assert!(
+        re.radii[0] < ru.radii[0],
+        "edge {:?} uniform {:?}",
+        re.radii,
+        ru.radii
+    );
     // Brighter to +x: the position or direction gradient says so.
     // Turning the normal toward +x (about +y) brightens it.
     let toward_x = re.up.y * re.dir_gradient[0] + re.v_dir().y * re.dir_gradient[1];
@@ -137,22 +176,48 @@ fn randomness_is_a_function_of_the_key() {
 
 #[test]
 fn no_cache_samples_every_time_with_fewer_divisions_for_weak_rays() {
-    let p = AmbientParams { accuracy: 0.0, ..params() };
+    let p = AmbientParams {
+        accuracy: 0.0,
+        ..params()
+    };
     let calc = AmbientCalc::new(p.clone(), DVec3::splat(-5.0));
     let mut t = tracer(|_, _| (Color::splat(2.0), 1.0));
     let key = RandomKey::pixel(0, 0, 0, 0);
     let v1 = calc.multambient(&query(), Color::splat(0.5), None, key, &mut t);
     let v2 = calc.multambient(&query(), Color::splat(0.5), None, key, &mut t);
-    assert!((v1 - Color::splat(1.0)).abs().max_element() < 1e-9, "{v1:?}");
+    assert!(
+        (v1 - Color::splat(1.0)).abs().max_element() < 1e-9,
+        "{v1:?}"
+    );
     assert_eq!(v1, v2);
-    assert_eq!(t.rays, 2 * 23 * 23, "sqrt(512 * ray weight) divisions, twice");
-    let weak = AmbientQuery { weight: 0.25, ..query() };
+    assert_eq!(
+        t.rays,
+        2 * 23 * 23,
+        "sqrt(512 * ray weight) divisions, twice"
+    );
+    let weak = AmbientQuery {
+        weight: 0.25,
+        ..query()
+    };
     calc.multambient(&weak, Color::splat(0.5), None, key, &mut t);
-    assert_eq!(t.rays, 2 * 23 * 23 + 11 * 11, "fewer divisions for a weak ray");
+    assert_eq!(
+        t.rays,
+        2 * 23 * 23 + 11 * 11,
+        "fewer divisions for a weak ray"
+    );
     assert!(calc.cache.is_empty(), "-aa 0 caches nothing");
     // Beyond the last bounce: -av.
-    let deep = AmbientQuery { level: 1, ..query() };
-    let p2 = AmbientParams { value: Color::splat(0.25), ..p };
+    let deep = AmbientQuery {
+        level: 1,
+        ..query()
+    };
+    let p2 = AmbientParams {
+        value: Color::splat(0.25),
+        ..p
+    };
     let calc = AmbientCalc::new(p2, DVec3::ZERO);
-    assert_eq!(calc.multambient(&deep, Color::splat(0.5), None, key, &mut t), Color::splat(0.125));
+    assert_eq!(
+        calc.multambient(&deep, Color::splat(0.5), None, key, &mut t),
+        Color::splat(0.125)
+    );
 }

@@ -7,7 +7,10 @@ use crate::color::Color;
 use glam::DVec3;
 
 fn params() -> AmbientParams {
-    AmbientParams { bounces: 2, ..AmbientParams::for_scene(20.0) }
+    AmbientParams {
+        bounces: 2,
+        ..AmbientParams::for_scene(20.0)
+    }
 }
 
 fn cache() -> AmbientCache {
@@ -75,21 +78,45 @@ fn rejects_records_in_front_of_the_point_and_of_a_higher_level() {
     // Below the record's tangent plane by more than minarad * -aa.
     let below = AmbientQuery::new(DVec3::new(0.1, 0.0, -0.2), DVec3::Z, 0, 1.0);
     assert!(c.lookup(&below, &p).is_none());
-    let just_below = AmbientQuery::new(DVec3::new(0.1, 0.0, -0.5 * p.min_radius() * p.accuracy), DVec3::Z, 0, 1.0);
+    let just_below = AmbientQuery::new(
+        DVec3::new(0.1, 0.0, -0.5 * p.min_radius() * p.accuracy),
+        DVec3::Z,
+        0,
+        1.0,
+    );
     assert!(c.lookup(&just_below, &p).is_some());
     let above = AmbientQuery::new(DVec3::new(0.1, 0.0, 0.2), DVec3::Z, 0, 1.0);
-    assert!(c.lookup(&above, &p).is_some(), "a point above a record may use it");
+    assert!(
+        c.lookup(&above, &p).is_some(),
+        "a point above a record may use it"
+    );
     // A level-1 record serves level-1 rays, not level-0 ones.
     let c = cache();
-    c.insert(AmbientRecord { level: 1, weight: 0.5, ..rec(0.0, 1.0, 5.0) });
+    c.insert(AmbientRecord {
+        level: 1,
+        weight: 0.5,
+        ..rec(0.0, 1.0, 5.0)
+    });
     assert!(c.lookup(&at(0.0), &p).is_none());
-    assert!(c.lookup(&AmbientQuery { level: 1, weight: 0.5, ..at(0.0) }, &p).is_some());
+    assert!(c
+        .lookup(
+            &AmbientQuery {
+                level: 1,
+                weight: 0.5,
+                ..at(0.0)
+            },
+            &p
+        )
+        .is_some());
 }
 
 #[test]
 fn gradients_extrapolate_the_value() {
     let c = cache();
-    c.insert(AmbientRecord { pos_gradient: [0.5, 0.0], ..rec(0.0, 1.0, 5.0) });
+    c.insert(AmbientRecord {
+        pos_gradient: [0.5, 0.0],
+        ..rec(0.0, 1.0, 5.0)
+    });
     let p = params();
     // up is +x: a move of 0.2 along it adds 10%.
     let (v, _) = c.lookup(&at(0.2), &p).unwrap();
@@ -97,14 +124,23 @@ fn gradients_extrapolate_the_value() {
     // Rotating the shading normal about x by a small angle uses gdir[1]
     // (normal x shading normal is along -y... here about +x: along v).
     let c = cache();
-    c.insert(AmbientRecord { dir_gradient: [0.0, 1.0], ..rec(0.0, 1.0, 5.0) });
+    c.insert(AmbientRecord {
+        dir_gradient: [0.0, 1.0],
+        ..rec(0.0, 1.0, 5.0)
+    });
     let a: f64 = 0.1;
-    let q = AmbientQuery { shading_normal: DVec3::new(0.0, -a.sin(), a.cos()), ..at(0.0) };
+    let q = AmbientQuery {
+        shading_normal: DVec3::new(0.0, -a.sin(), a.cos()),
+        ..at(0.0)
+    };
     let (v, _) = c.lookup(&q, &p).unwrap();
     // z x (0, -sin a, cos a) = (sin a, 0, 0) = sin a * u; gdir[0] = 0, so
     // only a rotation with a v component changes it.
     assert!((v.x - 1.0).abs() < 1e-12, "{v:?}");
-    let q = AmbientQuery { shading_normal: DVec3::new(a.sin(), 0.0, a.cos()), ..at(0.0) };
+    let q = AmbientQuery {
+        shading_normal: DVec3::new(a.sin(), 0.0, a.cos()),
+        ..at(0.0)
+    };
     let (v, _) = c.lookup(&q, &p).unwrap();
     // z x (sin a, 0, cos a) = (0, sin a, 0) = sin a * v.
     assert!((v.x - (1.0 + a.sin())).abs() < 1e-12, "{v:?}");
@@ -117,12 +153,22 @@ fn invalid_records_are_refused_and_subscriber_hears_only_local_ones() {
     let heard = Arc::new(Mutex::new(Vec::new()));
     let h = heard.clone();
     c.set_subscriber(move |r| h.lock().unwrap().push(r.pos.x));
-    assert!(!c.insert(AmbientRecord { weight: 2.0, ..rec(0.0, 1.0, 1.0) }));
-    assert!(!c.insert_local(AmbientRecord { radii: [0.0, 1.0], ..rec(0.0, 1.0, 1.0) }));
+    assert!(!c.insert(AmbientRecord {
+        weight: 2.0,
+        ..rec(0.0, 1.0, 1.0)
+    }));
+    assert!(!c.insert_local(AmbientRecord {
+        radii: [0.0, 1.0],
+        ..rec(0.0, 1.0, 1.0)
+    }));
     assert!(c.insert(rec(1.0, 1.0, 1.0)));
     assert!(c.insert_local(rec(2.0, 1.0, 1.0)));
     assert_eq!(c.len(), 2);
-    assert_eq!(*heard.lock().unwrap(), vec![2.0], "only the locally made record is published");
+    assert_eq!(
+        *heard.lock().unwrap(),
+        vec![2.0],
+        "only the locally made record is published"
+    );
     let mut xs: Vec<f64> = c.records().iter().map(|r| r.pos.x).collect();
     xs.sort_by(f64::total_cmp);
     assert_eq!(xs, vec![1.0, 2.0]);
@@ -132,7 +178,10 @@ fn invalid_records_are_refused_and_subscriber_hears_only_local_ones() {
 fn leak_test_is_asked_only_for_flagged_directions() {
     let c = cache();
     // Corral flags every sector: the occlusion test decides.
-    c.insert(AmbientRecord { corral: u32::MAX, ..rec(0.0, 1.0, 5.0) });
+    c.insert(AmbientRecord {
+        corral: u32::MAX,
+        ..rec(0.0, 1.0, 5.0)
+    });
     let p = params();
     let mut asked = 0;
     let got = c.lookup_with(&at(0.3), &p, |ray, d| {
