@@ -3,7 +3,9 @@
 //! the radiance-peer tool is present; otherwise those tests are skipped).
 
 use glam::DVec3;
-use radfarm::ambient::{read_ambient_file, write_ambient_file, AmbientError, AmbientParams, AmbientRecord};
+use radfarm::ambient::{
+    read_ambient_file, write_ambient_file, AmbientError, AmbientParams, AmbientRecord,
+};
 use radfarm::random::RandomKey;
 use std::path::PathBuf;
 use std::process::Command;
@@ -16,7 +18,10 @@ fn peer_bin() -> Option<PathBuf> {
         return None;
     }
     let dir = root.join("target/radiance");
-    let out = Command::new(&tool).arg(&dir).output().expect("run radiance-peer");
+    let out = Command::new(&tool)
+        .arg(&dir)
+        .output()
+        .expect("run radiance-peer");
     assert!(out.status.success(), "radiance-peer failed: {out:?}");
     Some(dir.join("bin"))
 }
@@ -51,15 +56,36 @@ fn records(n: u32) -> Vec<AmbientRecord> {
 /// their largest component.
 fn assert_close(a: &AmbientRecord, b: &AmbientRecord) {
     let rel = |x: f64, y: f64| (x - y).abs() <= 1e-8 * x.abs().max(1e-30) + 1e-300;
-    assert!(a.pos.to_array().iter().zip(b.pos.to_array()).all(|(x, y)| rel(*x, y)), "{a:?}\n{b:?}");
-    assert!(a.normal.angle_between(b.normal) < 1e-4 && a.up.angle_between(b.up) < 2e-4, "{a:?}\n{b:?}");
+    assert!(
+        a.pos
+            .to_array()
+            .iter()
+            .zip(b.pos.to_array())
+            .all(|(x, y)| rel(*x, y)),
+        "{a:?}\n{b:?}"
+    );
+    assert!(
+        a.normal.angle_between(b.normal) < 1e-4 && a.up.angle_between(b.up) < 2e-4,
+        "{a:?}\n{b:?}"
+    );
     assert_eq!((a.level, a.corral), (b.level, b.corral));
     assert!(rel(a.weight, b.weight));
-    for (x, y) in a.radii.iter().chain(&a.pos_gradient).chain(&a.dir_gradient).zip(b.radii.iter().chain(&b.pos_gradient).chain(&b.dir_gradient)) {
+    for (x, y) in a
+        .radii
+        .iter()
+        .chain(&a.pos_gradient)
+        .chain(&a.dir_gradient)
+        .zip(b.radii.iter().chain(&b.pos_gradient).chain(&b.dir_gradient))
+    {
         assert!(rel(*x, *y), "{x} {y}");
     }
     let m = a.value.max_element();
-    assert!((a.value - b.value).abs().max_element() <= m / 128.0, "{:?} {:?}", a.value, b.value);
+    assert!(
+        (a.value - b.value).abs().max_element() <= m / 128.0,
+        "{:?} {:?}",
+        a.value,
+        b.value
+    );
 }
 
 fn tmp(name: &str) -> (tempfile::TempDir, String) {
@@ -72,16 +98,32 @@ fn tmp(name: &str) -> (tempfile::TempDir, String) {
 fn ours_to_ours_round_trip() {
     let (_d, path) = tmp("a.amb");
     let recs = records(200);
-    let p = AmbientParams { bounces: 2, accuracy: 0.15, ..AmbientParams::for_scene(10.0) };
+    let p = AmbientParams {
+        bounces: 2,
+        accuracy: 0.15,
+        ..AmbientParams::for_scene(10.0)
+    };
     write_ambient_file(&path, &p, "scene.rad", &recs).unwrap();
     let len = std::fs::metadata(&path).unwrap().len() as usize;
     let f = read_ambient_file(&path).unwrap();
     assert_eq!(f.records.len(), 200);
     assert_eq!(f.dropped, 0);
-    assert_eq!((len - 200 * 67) as u64, (f.header.len() + 1 + 2) as u64, "header, blank line, magic");
-    assert!(f.header.starts_with("#?RADIANCE\nrender -av 0 0 0 -aw 0 -ab 2 -aa 0.15 -ad 512 -as 128 -ar 64 scene.rad\n"), "{}", f.header);
+    assert_eq!(
+        (len - 200 * 67) as u64,
+        (f.header.len() + 1 + 2) as u64,
+        "header, blank line, magic"
+    );
+    assert!(
+        f.header.starts_with(
+            "#?RADIANCE\nrender -av 0 0 0 -aw 0 -ab 2 -aa 0.15 -ad 512 -as 128 -ar 64 scene.rad\n"
+        ),
+        "{}",
+        f.header
+    );
     assert!(f.header.contains("\nFORMAT=Radiance_ambval\n"));
-    recs.iter().zip(&f.records).for_each(|(a, b)| assert_close(a, b));
+    recs.iter()
+        .zip(&f.records)
+        .for_each(|(a, b)| assert_close(a, b));
 }
 
 #[test]
@@ -101,12 +143,21 @@ fn truncated_last_record_is_dropped_and_bad_headers_are_errors() {
     wrong_magic[at..at + 2].copy_from_slice(&[0, 7]);
     std::fs::write(&path, &wrong_magic).unwrap();
     let e = read_ambient_file(&path).unwrap_err().to_string();
-    assert_eq!(e, format!("bad ambient file \"{path}\": magic number 7, expected 561 or 559"));
+    assert_eq!(
+        e,
+        format!("bad ambient file \"{path}\": magic number 7, expected 561 or 559")
+    );
     std::fs::write(&path, b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n\x02\x31").unwrap();
     let e = read_ambient_file(&path).unwrap_err().to_string();
-    assert_eq!(e, format!("bad ambient file \"{path}\": format \"32-bit_rle_rgbe\" is not Radiance_ambval"));
+    assert_eq!(
+        e,
+        format!("bad ambient file \"{path}\": format \"32-bit_rle_rgbe\" is not Radiance_ambval")
+    );
     std::fs::write(&path, b"garbage").unwrap();
-    assert!(matches!(read_ambient_file(&path), Err(AmbientError::BadFile { .. })));
+    assert!(matches!(
+        read_ambient_file(&path),
+        Err(AmbientError::BadFile { .. })
+    ));
 }
 
 /// Parses `lookamb`'s text records.
@@ -116,7 +167,10 @@ fn parse_lookamb(text: &str) -> Vec<AmbientRecord> {
         .map(|block| {
             let field = |name: &str| -> Vec<f64> {
                 let line = block.lines().find(|l| l.starts_with(name)).unwrap();
-                line[name.len()..].split_whitespace().map(|w| w.parse().unwrap()).collect()
+                line[name.len()..]
+                    .split_whitespace()
+                    .map(|w| w.parse().unwrap())
+                    .collect()
             };
             let v3 = |v: Vec<f64>| DVec3::new(v[0], v[1], v[2]);
             let lw = field("Lvl,Wt,UVrad:");
@@ -141,18 +195,40 @@ fn parse_lookamb(text: &str) -> Vec<AmbientRecord> {
 fn assert_printed(ours: &AmbientRecord, printed: &AmbientRecord) {
     let near = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * (1.0 + a.abs());
     let (a, b) = (ours, printed);
-    for (x, y) in a.pos.to_array().iter().chain(&a.normal.to_array()).chain(&a.up.to_array()).zip(
-        b.pos.to_array().iter().chain(&b.normal.to_array()).chain(&b.up.to_array()),
-    ) {
+    for (x, y) in a
+        .pos
+        .to_array()
+        .iter()
+        .chain(&a.normal.to_array())
+        .chain(&a.up.to_array())
+        .zip(
+            b.pos
+                .to_array()
+                .iter()
+                .chain(&b.normal.to_array())
+                .chain(&b.up.to_array()),
+        )
+    {
         assert!(near(*x, *y, 2e-4), "{a:?}\n{b:?}");
     }
     assert_eq!((a.level, a.corral), (b.level, b.corral));
-    for (x, y) in [a.weight, a.radii[0], a.radii[1]].iter().chain(&a.pos_gradient).chain(&a.dir_gradient).zip(
-        [b.weight, b.radii[0], b.radii[1]].iter().chain(&b.pos_gradient).chain(&b.dir_gradient),
-    ) {
+    for (x, y) in [a.weight, a.radii[0], a.radii[1]]
+        .iter()
+        .chain(&a.pos_gradient)
+        .chain(&a.dir_gradient)
+        .zip(
+            [b.weight, b.radii[0], b.radii[1]]
+                .iter()
+                .chain(&b.pos_gradient)
+                .chain(&b.dir_gradient),
+        )
+    {
         assert!(near(*x, *y, 2e-6), "{a:?}\n{b:?}");
     }
-    assert!((a.value - b.value).abs().max_element() <= 1e-6 * (1.0 + a.value.max_element()), "{a:?}\n{b:?}");
+    assert!(
+        (a.value - b.value).abs().max_element() <= 1e-6 * (1.0 + a.value.max_element()),
+        "{a:?}\n{b:?}"
+    );
 }
 
 #[test]
@@ -162,18 +238,39 @@ fn lookamb_reads_ours() {
     let recs = records(50);
     write_ambient_file(&path, &AmbientParams::default(), "scene.rad", &recs).unwrap();
     let ours = read_ambient_file(&path).unwrap().records;
-    let out = Command::new(bin.join("lookamb")).arg(&path).output().unwrap();
-    assert!(out.status.success(), "lookamb: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(bin.join("lookamb"))
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "lookamb: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let printed = parse_lookamb(&String::from_utf8(out.stdout).unwrap());
     assert_eq!(printed.len(), 50);
-    let out = Command::new(bin.join("lookamb")).args(["-h", &path]).output().unwrap();
-    assert!(!String::from_utf8(out.stdout).unwrap().contains("RADIANCE"), "-h: no header");
-    ours.iter().zip(&printed).for_each(|(a, b)| assert_printed(a, b));
+    let out = Command::new(bin.join("lookamb"))
+        .args(["-h", &path])
+        .output()
+        .unwrap();
+    assert!(
+        !String::from_utf8(out.stdout).unwrap().contains("RADIANCE"),
+        "-h: no header"
+    );
+    ours.iter()
+        .zip(&printed)
+        .for_each(|(a, b)| assert_printed(a, b));
     // Without -h, lookamb prints the header first.
-    let out = Command::new(bin.join("lookamb")).arg(&path).output().unwrap();
+    let out = Command::new(bin.join("lookamb"))
+        .arg(&path)
+        .output()
+        .unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.starts_with("#?RADIANCE\n"), "{text}");
-    assert!(text.contains("render -av 0 0 0 -aw 0 -ab 0 -aa 0.2 -ad 512 -as 128 -ar 64 scene.rad"), "{text}");
+    assert!(
+        text.contains("render -av 0 0 0 -aw 0 -ab 0 -aa 0.2 -ad 512 -as 128 -ar 64 scene.rad"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -183,37 +280,85 @@ fn rtrace_file_is_read_by_us() {
     let scene = root.join("scenes/cornell");
     let (dir, path) = tmp("rtrace.amb");
     let oct = dir.path().join("c.oct");
-    let out = Command::new(bin.join("oconv")).args(["-f", "cornell.rad"]).current_dir(&scene).output().unwrap();
-    assert!(out.status.success(), "oconv: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(bin.join("oconv"))
+        .args(["-f", "cornell.rad"])
+        .current_dir(&scene)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "oconv: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     std::fs::write(&oct, out.stdout).unwrap();
     // A few rays into the room, one bounce, a small hemisphere.
-    let rays: String = (0..40).map(|i| format!("2.75 -1 2.75 {} 1 {}\n", (i % 7) as f64 * 0.1 - 0.3, (i / 7) as f64 * 0.1 - 0.3)).collect();
+    let rays: String = (0..40)
+        .map(|i| {
+            format!(
+                "2.75 -1 2.75 {} 1 {}\n",
+                (i % 7) as f64 * 0.1 - 0.3,
+                (i / 7) as f64 * 0.1 - 0.3
+            )
+        })
+        .collect();
     let raypath = format!(".:{}", bin.parent().unwrap().join("lib").display());
     let mut child = Command::new(bin.join("rtrace"))
         .env("RAYPATH", raypath)
-        .args(["-h", "-ab", "1", "-ad", "64", "-as", "16", "-af", &path, oct.to_str().unwrap()])
+        .args([
+            "-h",
+            "-ab",
+            "1",
+            "-ad",
+            "64",
+            "-as",
+            "16",
+            "-af",
+            &path,
+            oct.to_str().unwrap(),
+        ])
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     use std::io::Write;
-    child.stdin.take().unwrap().write_all(rays.as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(rays.as_bytes())
+        .unwrap();
     assert!(child.wait_with_output().unwrap().status.success());
     let f = read_ambient_file(&path).unwrap();
-    let out = Command::new(bin.join("lookamb")).arg(&path).output().unwrap();
+    let out = Command::new(bin.join("lookamb"))
+        .arg(&path)
+        .output()
+        .unwrap();
     let printed = parse_lookamb(&String::from_utf8(out.stdout).unwrap());
     assert!(printed.len() > 10, "rtrace made {} records", printed.len());
     assert_eq!(f.records.len(), printed.len());
     assert_eq!(f.dropped, 0);
-    assert!(f.header.contains("rtrace -av 0 0 0 -aw 0 -ab 1"), "{}", f.header);
-    f.records.iter().zip(&printed).for_each(|(a, b)| assert_printed(a, b));
+    assert!(
+        f.header.contains("rtrace -av 0 0 0 -aw 0 -ab 1"),
+        "{}",
+        f.header
+    );
+    f.records
+        .iter()
+        .zip(&printed)
+        .for_each(|(a, b)| assert_printed(a, b));
     // Written back by us, read again by lookamb: the same records.
     let (_d2, back) = tmp("back.amb");
     write_ambient_file(&back, &AmbientParams::default(), "c.oct", &f.records).unwrap();
-    let out = Command::new(bin.join("lookamb")).arg(&back).output().unwrap();
+    let out = Command::new(bin.join("lookamb"))
+        .arg(&back)
+        .output()
+        .unwrap();
     let again = parse_lookamb(&String::from_utf8(out.stdout).unwrap());
     assert_eq!(again.len(), printed.len());
-    printed.iter().zip(&again).for_each(|(a, b)| assert_printed(a, b));
+    printed
+        .iter()
+        .zip(&again)
+        .for_each(|(a, b)| assert_printed(a, b));
 }
 
 #[test]
@@ -232,5 +377,7 @@ fn radiance_5_files_are_read_too() {
     std::fs::write(&path, &data).unwrap();
     let f = read_ambient_file(&path).unwrap();
     assert_eq!(f.records.len(), 3);
-    recs.iter().zip(&f.records).for_each(|(a, b)| assert_close(a, b));
+    recs.iter()
+        .zip(&f.records)
+        .for_each(|(a, b)| assert_close(a, b));
 }

@@ -5,10 +5,47 @@
 //! hemisphere sampling with super-samples and Hessian-based record radii
 //! (ambcomp.c), and `-af` ambient files (ambio.c).
 //!
-//! The shading code calls [`AmbientCalc::multambient`] (Radiance's
-//! `multambient`) at a diffuse hit; the hemisphere's sample rays are traced
-//! by the caller through [`AmbientTracer`], so this module needs no material
-//! code and no geometry.
+//! The hemisphere's sample rays are traced by the caller through
+//! [`AmbientTracer`], so this module needs no material code and no geometry.
+//!
+//! # Wiring it into shading
+//!
+//! One [`AmbientCalc`] per render (or per client), shared by `&` between all
+//! worker threads: `AmbientCalc::new(params, origin)` with
+//! `params.scene_size = geometry.scene_size()` and `origin` the low corner
+//! of the scene cube (the bounds' minimum less oconv's margin).
+//!
+//! Where Radiance's materials call `multambient(aval, r, nrm)` — plastic,
+//! metal and trans for their diffuse reflection (and trans's diffuse
+//! transmission, with the normal flipped) — call
+//! [`AmbientCalc::multambient`] with:
+//! - an [`AmbientQuery`]: the hit point, the unperturbed normal turned to
+//!   face the incoming ray, the shading (texture-perturbed) normal, the
+//!   ray's ambient level (0 for primary rays and rays specularly derived
+//!   from them; [`AmbientSample::level`] for rays of a hemisphere) and the
+//!   ray's weight (`rweight`);
+//! - the diffuse coefficient (Radiance's `aval`: the material's diffuse
+//!   colour times its diffuse fraction);
+//! - the hit's modifier name (for `-ae/-ai`), and a [`RandomKey`] for the
+//!   new record's samples (the ray's own key, child of the pixel's);
+//! - a tracer: `trace_sample` traces [`AmbientSample::ray`] from the hit
+//!   (excluding the surface it leaves), declines (returns `None`) when
+//!   `sample.weight` is below `-lw` or the depth limit is reached, and
+//!   shades the hit with `sample.level` as its ambient level, `sample.weight`
+//!   as its ray weight and `sample.key` for its random numbers; it returns
+//!   the radiance and the hit distance (infinite for an escaping ray).
+//!   Light sources that direct lighting samples must show 0 to ambient
+//!   rays, as Radiance's `badcomponent` arranges. `occluded` answers the light-leak test with a shadow-style
+//!   ray (the default says "never").
+//!
+//! To share records, [`AmbientCache::set_subscriber`] receives each record
+//! computed here; records from other clients or files go in with
+//! [`AmbientCache::insert`] (validated, not re-published). `-af`:
+//! [`read_ambient_file`] at start, then [`AmbientFileWriter`] appends new
+//! records (from the subscriber, behind a mutex) or [`write_ambient_file`]
+//! writes [`AmbientCache::records`] at the end.
+//!
+//! [`RandomKey`]: crate::random::RandomKey
 
 mod ambio;
 mod cache;

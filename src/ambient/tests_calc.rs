@@ -69,3 +69,11 @@ fn excluded_modifiers_and_ambient_weight_average() {
     let got = c.multambient(&q, Color::ONE, Some("glass"), key, &mut t);
     assert!((got.x - expect).abs() < 1e-9, "{got:?} vs {expect}");
 }
+
+#[test]
+fn calculation_is_shared_between_threads() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<AmbientCalc>();
+    send_sync::<AmbientCache>();
+    send_sync::<AmbientRecord>();
+}
