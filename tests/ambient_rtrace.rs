@@ -1,0 +1,206 @@
+//! Irradiance under a glowing panel, half hidden by a blocker, computed by
+//! the ambient calculation over the project's real geometry (BVH and
+//! polygons), against the closed-form answer and against Radiance's
+//! `rtrace -I -ab 1` (when ../shared is present).
+
+use glam::DVec3;
+use radfarm::accel::Geometry;
+use radfarm::ambient::{
+    compute_record, compute_value, AmbientParams, AmbientQuery, AmbientSample, AmbientTracer,
+    Computed,
+};
+use radfarm::color::Color;
+use radfarm::random::RandomKey;
+use radfarm::scene::{parse_str, LoadOptions, SceneDescription};
+use std::f64::consts::PI;
+use std::path::PathBuf;
+use std::process::Command;
+
+/// A 2 x 2 glow panel (radiance 3, not a light source) 2 above a black
+/// floor; a black blocker at height 1 over x >= 0.
+const SCENE: &str = "
+void glow sky 0 0 4 3 3 3 0
+void plastic black 0 0 5 0 0 0 0 0
+black polygon floor 0 0 12  -5 -5 0  5 -5 0  5 5 0  -5 5 0
+sky polygon panel 0 0 12  -1 -1 2  -1 1 2  1 1 2  1 -1 2
+black polygon blocker 0 0 12  0 -3 1  0 3 1  3 3 1  3 -3 1
+";
+
+/// Ambient rays see the glow's radiance and nothing else.
+struct GlowTracer<'a> {
+    scene: &'a SceneDescription,
+    geometry: &'a Geometry,
+    floor: u32,
+}
+
+impl AmbientTracer for GlowTracer<'_> {
+    fn trace_sample(&mut self, s: &AmbientSample) -> Option<(Color, f64)> {
+        let mut tests = 0;
+        let Some(hit) =
+            self.geometry
+                .intersect(&s.ray, Some(self.floor), f64::INFINITY, &mut tests)
+        else {
+            return Some((Color::ZERO, f64::INFINITY));
+        };
+        let prim = &self.scene.primitives[self.geometry.surfaces[hit.surface as usize].prim];
+        let m = &self.scene.primitives[prim.modifier.expect("has a material")];
+        let l = if m.ptype == "glow" {
+            Color::new(m.rargs[0], m.rargs[1], m.rargs[2])
+        } else {
+            Color::ZERO
+        };
+        Some((l, hit.t))
+    }
+}
+
+/// Form factor from a point to a parallel a x b rectangle whose corner is
+/// straight above it at height 1.
+fn corner_form_factor(a: f64, b: f64) -> f64 {
+    let (sa, sb) = ((1.0 + a * a).sqrt(), (1.0 + b * b).sqrt());
+    (a / sa * (b / sa).atan() + b / sb * (a / sb).atan()) / (2.0 * PI)
+}
+
+fn setup() -> (SceneDescription, Geometry, u32) {
+    let scene = parse_str(SCENE, "panel.rad", &LoadOptions::default())
+        .unwrap()
+        .scene;
+    let geometry = Geometry::build(&scene).unwrap();
+    let floor = geometry
+        .surfaces
+        .iter()
+        .position(|s| scene.primitives[s.prim].name == "floor")
+        .unwrap() as u32;
+    (scene, geometry, floor)
+}
+
+/// Irradiance without a cache, many divisions.
+fn irradiance(at: DVec3, key: u32) -> f64 {
+    let (scene, geometry, floor) = setup();
+    let mut t = GlowTracer {
+        scene: &scene,
+        geometry: &geometry,
+        floor,
+    };
+    let p = AmbientParams {
+        bounces: 1,
+        accuracy: 0.0,
+        divisions: 8192,
+        min_weight: 1e-6,
+        ..AmbientParams::for_scene(geometry.scene_size())
+    };
+    let q = AmbientQuery::new(at, DVec3::Z, 0, 1.0);
+    PI * compute_value(&p, &q, Color::ONE, RandomKey::pixel(0, key, 0, 0), &mut t)
+        .unwrap()
+        .x
+}
+
+#[test]
+fn half_hidden_panel_matches_the_closed_form() {
+    // Under the panel's centre: four 1 x 1 corner rectangles at height 2,
+    // the blocker hides exactly the x > 0 half.
+    let e = PI * 3.0 * 4.0 * corner_form_factor(0.5, 0.5) / 2.0;
+    let got = irradiance(DVec3::ZERO, 1);
+    assert!((got / e - 1.0).abs() < 0.01, "ours {got} closed form {e}");
+    // With the cache's settings (-aa 0.2 -ad 512 -as 128) the record's
+    // value, super-samples included, is still close.
+    let (scene, geometry, floor) = setup();
+    let mut t = GlowTracer {
+        scene: &scene,
+        geometry: &geometry,
+        floor,
+    };
+    let p = AmbientParams {
+        bounces: 1,
+        ..AmbientParams::for_scene(geometry.scene_size())
+    };
+    let q = AmbientQuery::new(DVec3::ZERO, DVec3::Z, 0, 1.0);
+    let Computed::Record(r) = compute_record(&p, &q, RandomKey::pixel(0, 2, 0, 0), &mut t).0 else {
+        panic!("no record")
+    };
+    assert!(
+        (PI * r.value.x / e - 1.0).abs() < 0.04,
+        "record {} closed form {e}",
+        PI * r.value.x
+    );
+    // An edge right overhead: the record is smaller than the largest radius.
+    assert!(r.radii[0] < p.max_radius(), "radii {:?}", r.radii);
+}
+
+#[test]
+fn agrees_with_rtrace() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tool = root.join("../shared/tools/radiance-peer");
+    if !tool.exists() {
+        eprintln!("skipped: {} not found", tool.display());
+        return;
+    }
+    let dir = root.join("target/radiance");
+    assert!(Command::new(&tool)
+        .arg(&dir)
+        .output()
+        .unwrap()
+        .status
+        .success());
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("panel.rad"), SCENE).unwrap();
+    let oct = Command::new(dir.join("bin/oconv"))
+        .arg("panel.rad")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(oct.status.success());
+    std::fs::write(tmp.path().join("panel.oct"), oct.stdout).unwrap();
+    let points = [
+        DVec3::ZERO,
+        DVec3::new(0.5, 0.0, 0.0),
+        DVec3::new(-2.0, 0.0, 0.0),
+        DVec3::new(-0.3, 0.7, 0.0),
+    ];
+    let input: String = points
+        .iter()
+        .map(|p| format!("{} {} {} 0 0 1\n", p.x, p.y, p.z))
+        .collect();
+    let mut child = Command::new(dir.join("bin/rtrace"))
+        .env("RAYPATH", format!(".:{}", dir.join("lib").display()))
+        .args([
+            "-h",
+            "-I",
+            "-ab",
+            "1",
+            "-aa",
+            "0",
+            "-ad",
+            "8192",
+            "-lw",
+            "1e-6",
+            "panel.oct",
+        ])
+        .current_dir(tmp.path())
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let theirs: Vec<f64> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(theirs.len(), points.len());
+    for (i, (p, e)) in points.iter().zip(&theirs).enumerate() {
+        let ours = irradiance(*p, 10 + i as u32);
+        eprintln!("irradiance at {p}: radfarm {ours:.5}, rtrace {e:.5}");
+        assert!(
+            (ours / e - 1.0).abs() < 0.02,
+            "at {p}: ours {ours} rtrace {e}"
+        );
+    }
+}
