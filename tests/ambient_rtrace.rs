@@ -204,3 +204,143 @@ fn agrees_with_rtrace() {
         );
     }
 }
+
+/// Runs rtrace on the panel scene with `args`, one line of input per point;
+/// returns the first colour component of each output line.
+fn rtrace(args: &[&str], points: &[DVec3]) -> Option<Vec<f64>> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tool = root.join("../shared/tools/radiance-peer");
+    if !tool.exists() {
+        eprintln!("skipped: {} not found", tool.display());
+        return None;
+    }
+    let dir = root.join("target/radiance");
+    assert!(Command::new(&tool)
+        .arg(&dir)
+        .output()
+        .unwrap()
+        .status
+        .success());
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("panel.rad"), SCENE).unwrap();
+    let oct = Command::new(dir.join("bin/oconv"))
+        .arg("panel.rad")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    std::fs::write(tmp.path().join("panel.oct"), oct.stdout).unwrap();
+    let input: String = points
+        .iter()
+        .map(|p| format!("{} {} {} 0 0 1\n", p.x, p.y, p.z))
+        .collect();
+    let mut child = Command::new(dir.join("bin/rtrace"))
+        .env("RAYPATH", format!(".:{}", dir.join("lib").display()))
+        .args(["-h", "-I", "-ab", "1"])
+        .args(args)
+        .arg("panel.oct")
+        .current_dir(tmp.path())
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    Some(
+        text.lines()
+            .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+            .collect(),
+    )
+}
+
+#[test]
+fn cached_line_of_points_against_rtrace_with_its_cache() {
+    // 200 points across the floor into the blocker's penumbra (from x = 1
+    // on the panel is hidden).
+    let points: Vec<DVec3> = (0..200)
+        .map(|i| DVec3::new(-3.0 + 3.6 * f64::from(i) / 199.0, 0.3, 0.0))
+        .collect();
+    let (scene, geometry, floor) = setup();
+    let p = AmbientParams {
+        bounces: 1,
+        accuracy: 0.1,
+        resolution: 256,
+        divisions: 1024,
+        super_samples: 256,
+        ..AmbientParams::for_scene(geometry.scene_size())
+    };
+    let calc = radfarm::ambient::AmbientCalc::new(p.clone(), DVec3::splat(-5.0 - 1e-5));
+    let mut t = GlowTracer {
+        scene: &scene,
+        geometry: &geometry,
+        floor,
+    };
+    let ours: Vec<f64> = points
+        .iter()
+        .enumerate()
+        .map(|(i, at)| {
+            let q = AmbientQuery::new(*at, DVec3::Z, 0, 1.0);
+            PI * calc
+                .multambient(
+                    &q,
+                    Color::ONE,
+                    None,
+                    RandomKey::pixel(0, i as u32, 0, 0),
+                    &mut t,
+                )
+                .x
+        })
+        .collect();
+    let truth: Vec<f64> = points
+        .iter()
+        .enumerate()
+        .map(|(i, at)| irradiance(*at, 1000 + i as u32))
+        .collect();
+    let mean_rel = |v: &[f64]| {
+        v.iter()
+            .zip(&truth)
+            .map(|(a, b)| (a - b).abs() / b)
+            .sum::<f64>()
+            / truth.len() as f64
+    };
+    let ours_err = mean_rel(&ours);
+    let (hits, computed) = calc.counts();
+    eprintln!("radfarm -aa 0.1: {computed} records for 200 points ({hits} cache hits), mean relative error {ours_err:.4}");
+    assert!(ours_err < 0.06, "mean relative error {ours_err}");
+    assert!(
+        computed < 100,
+        "the cache is used: {computed} records for 200 points"
+    );
+    let af = tempfile::tempdir().unwrap();
+    let af = af.path().join("panel.amb");
+    let af_s = af.to_str().unwrap();
+    let args = [
+        "-aa", "0.1", "-ar", "256", "-ad", "1024", "-as", "256", "-af", af_s,
+    ];
+    let Some(theirs) = rtrace(&args, &points) else {
+        return;
+    };
+    let their_records = radfarm::ambient::read_ambient_file(af_s)
+        .unwrap()
+        .records
+        .len();
+    eprintln!("rtrace  -aa 0.1: {their_records} records for 200 points");
+    assert!(
+        computed as f64 > 0.5 * their_records as f64
+            && (computed as f64) < 2.0 * their_records as f64,
+        "record counts: ours {computed}, rtrace {their_records}"
+    );
+    let theirs_err = mean_rel(&theirs);
+    eprintln!("rtrace  -aa 0.1: mean relative error {theirs_err:.4} against our -aa 0 reference");
+    assert!(
+        ours_err < 2.0 * theirs_err + 0.005,
+        "ours {ours_err} rtrace {theirs_err}"
+    );
+}
