@@ -157,6 +157,57 @@ impl AmbientParams {
         max
     }
 
+    /// How many values the ambient option `word` (with its dash: `-ab`)
+    /// takes, or `None` if it is not one: for the command line to take
+    /// ambient options out as it does view options. (`-af` is the caller's.)
+    pub fn arity(word: &str) -> Option<usize> {
+        match word {
+            "-ab" | "-aa" | "-ar" | "-ad" | "-as" | "-aw" | "-ae" | "-ai" | "-aE" | "-aI" => {
+                Some(1)
+            }
+            "-av" => Some(3),
+            _ => None,
+        }
+    }
+
+    /// Applies one ambient option, `word` with its dash and its values, as
+    /// rpict reads it; a value that does not parse is an error naming it.
+    pub fn apply(&mut self, word: &str, values: &[&str]) -> Result<(), AmbientError> {
+        let bad = |reason: String| AmbientError::BadOption {
+            option: word.to_string(),
+            reason,
+        };
+        if Some(values.len()) != Self::arity(word) {
+            return Err(bad(format!(
+                "takes {} value(s)",
+                Self::arity(word).unwrap_or(0)
+            )));
+        }
+        let num = |v: &str| {
+            v.parse::<f64>()
+                .map_err(|_| bad(format!("\"{v}\" is not a number")))
+        };
+        let int = |v: &str| {
+            v.parse::<i64>()
+                .map_err(|_| bad(format!("\"{v}\" is not an integer")))
+        };
+        let count = |v: &str| int(v).map(|n| n.clamp(0, i64::from(u32::MAX)) as u32);
+        match word {
+            "-ab" => self.bounces = count(values[0])?,
+            "-aa" => self.accuracy = num(values[0])?,
+            "-ar" => {
+                self.resolution =
+                    int(values[0])?.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+            }
+            "-ad" => self.divisions = count(values[0])?,
+            "-as" => self.super_samples = count(values[0])?,
+            "-aw" => self.value_weight = count(values[0])?,
+            "-av" => self.value = Color::new(num(values[0])?, num(values[1])?, num(values[2])?),
+            _ => self.list.apply(&word[1..], values[0])?,
+        }
+        Ok(())
+    }
+
     /// The header line Radiance writes into an ambient file for these
     /// options (initambfile's first line, without program and octree).
     pub fn header_options(&self) -> String {
@@ -238,6 +289,26 @@ mod tests {
             e.starts_with("cannot open ambient exclude file \"/nonexistent/x\""),
             "{e}"
         );
+    }
+
+    #[test]
+    fn options_as_rpict_reads_them() {
+        let mut p = AmbientParams::default();
+        p.apply("-ab", &["2"]).unwrap();
+        p.apply("-aa", &["0.1"]).unwrap();
+        p.apply("-av", &["0.1", "0.2", "0.3"]).unwrap();
+        p.apply("-ae", &["glass"]).unwrap();
+        assert_eq!(
+            (p.bounces, p.accuracy, p.value),
+            (2, 0.1, Color::new(0.1, 0.2, 0.3))
+        );
+        assert!(!p.list.applies_to("glass"));
+        assert_eq!(AmbientParams::arity("-av"), Some(3));
+        assert_eq!(AmbientParams::arity("-af"), None);
+        let e = p.apply("-ad", &["many"]).unwrap_err().to_string();
+        assert_eq!(e, "bad ambient option -ad: \"many\" is not an integer");
+        let e = p.apply("-av", &["1"]).unwrap_err().to_string();
+        assert_eq!(e, "bad ambient option -av: takes 3 value(s)");
     }
 
     #[test]
