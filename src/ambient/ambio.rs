@@ -329,3 +329,50 @@ impl AmbientFileWriter {
         self.out.flush().map_err(io_err(&self.path))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ambient::record::sample_record;
+
+    #[test]
+    fn portable_floats_as_portio() {
+        for v in [0.0, 1.0, -1.0, 0.5, 3.25e-7, -1234.5678, 1e30, 1e-30] {
+            let mut b = Vec::new();
+            put_flt(&mut b, v);
+            assert_eq!(b.len(), 5);
+            let back = get_flt(&b);
+            assert!((back - v).abs() <= v.abs() * 1e-9, "{v} -> {back}");
+        }
+        // 1.0 = 0.5 * 2^1: mantissa 0x3fffffff, exponent 1 (as in rtrace's files).
+        let mut b = Vec::new();
+        put_flt(&mut b, 1.0);
+        assert_eq!(b, [0x3f, 0xff, 0xff, 0xff, 0x01]);
+        assert_eq!(capdate(0), "1970:01:01 00:00:00");
+        assert_eq!(capdate(1_797_000_000), "2026:12:11 14:40:00");
+        assert_eq!(capdate(951_782_400), "2000:02:29 00:00:00");
+    }
+
+    #[test]
+    fn append_cuts_a_partial_record_then_adds() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.amb");
+        let path = path.to_str().unwrap();
+        let r = sample_record();
+        write_ambient_file(path, &AmbientParams::default(), "s", &[r, r, r]).unwrap();
+        let data = std::fs::read(path).unwrap();
+        std::fs::write(path, &data[..data.len() - 30]).unwrap();
+        let mut w = AmbientFileWriter::append(path).unwrap();
+        w.write(&AmbientRecord {
+            level: 2,
+            weight: 0.25,
+            ..r
+        })
+        .unwrap();
+        w.flush().unwrap();
+        drop(w);
+        let f = read_ambient_file(path).unwrap();
+        assert_eq!((f.records.len(), f.dropped), (3, 0));
+        assert_eq!(f.records[2].level, 2);
+    }
+}
