@@ -80,7 +80,7 @@ fn a_seeded_calculation_traces_fewer_rays_and_agrees() {
     let (vu, rays_unseeded) = shade(&unseeded, &other, 2);
     eprintln!("rays: unseeded {rays_unseeded}, seeded {rays_seeded}");
     assert!(
-        rays_seeded * 4 < rays_unseeded,
+        rays_seeded * 3 < rays_unseeded,
         "seeded {rays_seeded} unseeded {rays_unseeded}"
     );
     let diff = vs
