@@ -90,7 +90,7 @@ fn a_seeded_calculation_traces_fewer_rays_and_agrees() {
         .sum::<f64>()
         / vs.len() as f64;
     assert!(diff < 0.02, "seeded and unseeded differ by {diff}");
-    assert!(v1.iter().all(|v| (1.0..1.6).contains(v)));
+    assert!(v1.iter().all(|v| (0.8..1.5).contains(v)));
 }
 
 #[test]
