@@ -101,6 +101,21 @@ fn half_hidden_panel_matches_the_closed_form() {
     let e = PI * 3.0 * 4.0 * corner_form_factor(0.5, 0.5) / 2.0;
     let got = irradiance(DVec3::ZERO, 1);
     assert!((got / e - 1.0).abs() < 0.01, "ours {got} closed form {e}");
+    // At x = 0.5 only the strip x < -0.5 of the panel shows; at x = -2 the
+    // whole panel, off to the side: differences of corner rectangles.
+    let strip = |x0: f64, x1: f64| {
+        PI * 3.0 * 2.0 * (corner_form_factor(x1 / 2.0, 0.5) - corner_form_factor(x0 / 2.0, 0.5))
+    };
+    for (at, e) in [
+        (DVec3::new(0.5, 0.0, 0.0), strip(1.0, 1.5)),
+        (DVec3::new(-2.0, 0.0, 0.0), strip(1.0, 3.0)),
+    ] {
+        let got = irradiance(at, 3);
+        assert!(
+            (got / e - 1.0).abs() < 0.015,
+            "at {at}: ours {got} closed form {e}"
+        );
+    }
     // With the cache's settings (-aa 0.2 -ad 512 -as 128) the record's
     // value, super-samples included, is still close.
     let (scene, geometry, floor) = setup();
@@ -198,8 +213,9 @@ fn agrees_with_rtrace() {
     for (i, (p, e)) in points.iter().zip(&theirs).enumerate() {
         let ours = irradiance(*p, 10 + i as u32);
         eprintln!("irradiance at {p}: radfarm {ours:.5}, rtrace {e:.5}");
+        // rtrace's own noise at -ad 8192 is about 1.5% in the penumbra.
         assert!(
-            (ours / e - 1.0).abs() < 0.02,
+            (ours / e - 1.0).abs() < 0.03,
             "at {p}: ours {ours} rtrace {e}"
         );
     }
