@@ -3,7 +3,9 @@
 //! The modules follow Radiance's own split of the renderer (see
 //! `../shared/DESIGN.md` section 2): `scene` reads scene files (readobj.c),
 //! `object` holds the surfaces (o_face.c, o_cone.c), `accel` the BVH that
-//! stands in for Radiance's octree, `view` the view types (image.c), `image`
+//! stands in for Radiance's octree, `ambient` the indirect calculation and
+//! its shared cache (ambient.c, ambcomp.c, ambio.c), `view` the view types
+//! (image.c), `image`
 //! the picture formats (color.c, header.c), `pict` rpict's pixel sampling
 //! (rpict.c), and `cli` the `render` command.
 
