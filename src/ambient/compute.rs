@@ -228,7 +228,8 @@ pub fn compute_value(
     Some(acol)
 }
 
-/// Unit vector helper for callers building queries.
+/// A surface normal turned to face the incoming ray (against `ray_dir`),
+/// as an [`AmbientQuery`]'s `normal` must be.
 pub fn facing(normal: DVec3, ray_dir: DVec3) -> DVec3 {
     if normal.dot(ray_dir) > 0.0 {
         -normal
