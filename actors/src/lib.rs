@@ -1,3 +1,24 @@
 //! radfarm-actors: the distributed system (server, client, ambient-store,
 //! scanline-relay and one supervisor per partitioning strategy). It knows
 //! pieces, scanlines, ambient records and clients, and never a ray.
+//!
+//! The design follows Villatoro, Nebro & Fernández, "Distributed
+//! implementation of Radiance using PVM": the strategies are pure policies
+//! ([`policy`]) run either by the actors or by the simulator ([`sim`]).
+
+pub mod job;
+pub mod layout;
+pub mod messages;
+pub mod policy;
+pub mod renderer;
+pub mod stats;
+
+pub use job::{Job, JobError, StrategyConfig};
+pub use layout::{BarSpan, Rect};
+pub use messages::{
+    AmbientBatch, Blob, ClientId, LineAbove, Piece, PieceCounters, PieceId, PieceKind, PixelBlock,
+    SharedLine,
+};
+pub use policy::window::WindowOrder;
+pub use renderer::{CostMeasure, PieceError, PieceIo, PieceOutput, PieceRenderer, Speculation};
+pub use stats::{ClientStats, JobStats};

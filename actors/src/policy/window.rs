@@ -1,0 +1,177 @@
+//! The `window` and `animation` strategies (paper, sections 6.2 and 6.3): a
+//! pool of uniform windows served backward, forward or in a seeded random
+//! order. `window` renders a sequence frame by frame (a frame's windows are
+//! handed out only when the previous frame is complete); `animation` keeps
+//! the windows of every frame in one pool, so an idle client gets a window of
+//! the current frame, else one of the next.
+
+use std::collections::VecDeque;
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+
+use super::{Ledger, Pool};
+use crate::layout::{uniform_windows, Rect};
+use crate::messages::{ClientId, Piece, PieceId, PieceKind};
+
+/// The order windows leave the pool (`--order`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum WindowOrder {
+    /// Top left first.
+    Forward,
+    /// Bottom right first.
+    Backward,
+    /// A shuffle seeded by the given value.
+    Random(u64),
+}
+
+/// The window pool.
+#[derive(Clone, Debug)]
+pub struct WindowPool {
+    queue: VecDeque<PieceId>,
+    frame_of: Vec<u32>,
+    barrier: bool,
+}
+
+/// The window pieces of `frames` frames, ids in frame-major order.
+pub fn window_pieces(frames: u32, width: u32, height: u32, windows: u32) -> Vec<Piece> {
+    let rects: Vec<Rect> = uniform_windows(width, height, windows);
+    let mut out = Vec::with_capacity(rects.len() * frames as usize);
+    for frame in 0..frames {
+        for r in &rects {
+            let id = PieceId(out.len() as u64);
+            out.push(Piece { id, frame, rect: *r, kind: PieceKind::Window });
+        }
+    }
+    out
+}
+
+impl WindowPool {
+    /// A pool over the ledger's window pieces. `barrier` makes it serve one
+    /// frame at a time (`window`); without it, all frames mix (`animation`).
+    pub fn new(ledger: &Ledger, order: WindowOrder, barrier: bool) -> WindowPool {
+        let frame_of: Vec<u32> = ledger.pieces().iter().map(|p| p.frame).collect();
+        let frames = frame_of.iter().copied().max().map_or(0, |f| f + 1);
+        let mut queue = VecDeque::with_capacity(frame_of.len());
+        for f in 0..frames {
+            let mut ids: Vec<PieceId> =
+                ledger.pieces().iter().filter(|p| p.frame == f).map(|p| p.id).collect();
+            match order {
+                WindowOrder::Forward => {}
+                WindowOrder::Backward => ids.reverse(),
+                WindowOrder::Random(seed) => {
+                    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed ^ ((f as u64) << 32));
+                    ids.shuffle(&mut rng);
+                }
+            }
+            queue.extend(ids);
+        }
+        WindowPool { queue, frame_of, barrier }
+    }
+}
+
+impl Pool for WindowPool {
+    fn pick(&mut self, ledger: &Ledger, _client: ClientId) -> Option<PieceId> {
+        let &id = self.queue.front()?;
+        if self.barrier && Some(self.frame_of[id.0 as usize]) != ledger.current_frame() {
+            return None;
+        }
+        self.queue.pop_front()
+    }
+
+    fn requeue(&mut self, _ledger: &Ledger, ids: &[PieceId]) {
+        // Work coming back goes before the rest of its frame, after any
+        // earlier frame: it is the oldest work of the current frame.
+        for &id in ids.iter().rev() {
+            let f = self.frame_of[id.0 as usize];
+            let at = self
+                .queue
+                .iter()
+                .position(|q| self.frame_of[q.0 as usize] >= f)
+                .unwrap_or(self.queue.len());
+            self.queue.insert(at, id);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::{Command, Core, Event};
+
+    fn core(frames: u32, order: WindowOrder, barrier: bool) -> Core<WindowPool> {
+        let ledger = Ledger::new(window_pieces(frames, 40, 40, 16), frames);
+        let pool = WindowPool::new(&ledger, order, barrier);
+        Core::new(ledger, pool)
+    }
+
+    fn assigned(out: &[Command]) -> Vec<u64> {
+        out.iter()
+            .flat_map(|c| match c {
+                Command::Assign { pieces, .. } => pieces.iter().map(|p| p.id.0).collect(),
+                _ => vec![],
+            })
+            .collect()
+    }
+
+    #[test]
+    fn orders_are_forward_backward_and_seeded() {
+        let c = ClientId(0);
+        let mut out = Vec::new();
+        let mut fwd = core(1, WindowOrder::Forward, true);
+        fwd.handle(Event::Joined(c), &mut out);
+        fwd.handle(Event::Want { client: c, n: 3 }, &mut out);
+        assert_eq!(assigned(&out), vec![0, 1, 2]);
+        out.clear();
+        let mut back = core(1, WindowOrder::Backward, true);
+        back.handle(Event::Joined(c), &mut out);
+        back.handle(Event::Want { client: c, n: 2 }, &mut out);
+        assert_eq!(assigned(&out), vec![15, 14]);
+        let draw = |seed| {
+            let mut out = Vec::new();
+            let mut r = core(1, WindowOrder::Random(seed), true);
+            r.handle(Event::Joined(c), &mut out);
+            r.handle(Event::Want { client: c, n: 16 }, &mut out);
+            assigned(&out)
+        };
+        assert_eq!(draw(7), draw(7));
+        assert_ne!(draw(7), draw(8));
+        let mut all = draw(7);
+        all.sort();
+        assert_eq!(all, (0..16).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn window_waits_for_the_frame_animation_does_not() {
+        let (a, b) = (ClientId(0), ClientId(1));
+        for (barrier, expect_b) in [(true, 0), (false, 1)] {
+            let mut p = core(2, WindowOrder::Forward, barrier);
+            let mut out = Vec::new();
+            p.handle(Event::Joined(a), &mut out);
+            p.handle(Event::Joined(b), &mut out);
+            p.handle(Event::Want { client: a, n: 16 }, &mut out);
+            out.clear();
+            p.handle(Event::Want { client: b, n: 1 }, &mut out);
+            assert_eq!(assigned(&out).len(), expect_b, "barrier {barrier}");
+            if expect_b == 1 {
+                assert_eq!(assigned(&out), vec![16], "a window of the next frame");
+            }
+        }
+    }
+
+    #[test]
+    fn lost_windows_come_back_first_and_late_results_are_refused() {
+        let (a, b) = (ClientId(0), ClientId(1));
+        let mut p = core(1, WindowOrder::Forward, true);
+        let mut out = Vec::new();
+        p.handle(Event::Joined(a), &mut out);
+        p.handle(Event::Joined(b), &mut out);
+        p.handle(Event::Want { client: a, n: 2 }, &mut out);
+        p.handle(Event::Lost(a), &mut out);
+        out.clear();
+        p.handle(Event::Want { client: b, n: 3 }, &mut out);
+        assert_eq!(assigned(&out), vec![0, 1, 2]);
+        assert!(!p.ledger.finish(PieceId(0), a), "a's late result is refused");
+    }
+}
