@@ -72,6 +72,12 @@ pub enum JobError {
     /// The policy gave up (a piece failed too often).
     #[error("job aborted: {0}")]
     Aborted(String),
+    /// A pixel written twice or never, or a block that does not fit.
+    #[error(transparent)]
+    Assembly(#[from] crate::assembly::AssemblyError),
+    /// The server stopped before the job ended.
+    #[error("the server stopped before the job ended")]
+    ServerGone,
     /// A client answered with a protocol the server does not speak.
     #[error("client {name:?} speaks protocol {got}, this server {want}")]
     Protocol { name: String, got: u32, want: u32 },

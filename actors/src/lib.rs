@@ -6,14 +6,26 @@
 //! implementation of Radiance using PVM": the strategies are pure policies
 //! ([`policy`]) run either by the actors or by the simulator ([`sim`]).
 
+pub mod ambient;
+pub mod assembly;
+pub mod client;
 pub mod job;
 pub mod layout;
+pub mod local;
 pub mod messages;
 pub mod policy;
+pub mod relay;
 pub mod renderer;
+pub mod server;
+pub mod sim;
 pub mod stats;
+pub mod worker;
 
+pub use assembly::FrameImage;
+pub use client::{Client, ClientConfig};
 pub use job::{Job, JobError, StrategyConfig};
+pub use local::{run_local, LocalJob};
+pub use server::{JobOutput, Server, ServerConfig};
 pub use layout::{BarSpan, Rect};
 pub use messages::{
     AmbientBatch, Blob, ClientId, LineAbove, Piece, PieceCounters, PieceId, PieceKind, PixelBlock,

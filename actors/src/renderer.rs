@@ -86,7 +86,7 @@ pub trait PieceIo<A> {
 /// worker threads.
 pub trait PieceRenderer: Send + Sync + 'static {
     /// One ambient record (Radiance's `AMBVAL`), as broadcast to other clients.
-    type Ambient: Serialize + DeserializeOwned + Clone + Send + 'static;
+    type Ambient: Serialize + DeserializeOwned + Clone + Send + Unpin + 'static;
 
     /// Renders `piece`. For a bar piece with `LineAbove::Relay`, asks
     /// `io.line_above()`; if absent, speculates and says so in the output.
