@@ -42,9 +42,10 @@ pub struct Tally {
     pub speculated: Mutex<u64>,
 }
 
-/// A piece to hang on: the renderer tells `started` and waits on `release`.
+/// Hang on the renderer's `nth` render call (0-based): tell `started` the
+/// piece id, then wait on `release`.
 pub struct Hang {
-    pub piece: u64,
+    pub nth: u64,
     pub started: tokio::sync::mpsc::UnboundedSender<u64>,
     pub release: Receiver<()>,
 }
@@ -56,8 +57,10 @@ pub struct Synth {
     pub tally: Arc<Tally>,
     pub records_per_piece: u64,
     pub fail_once: Mutex<HashSet<u64>>,
+    pub fail_always: HashSet<u64>,
     pub hang: Option<Hang>,
     counter: Mutex<u64>,
+    calls: Mutex<u64>,
 }
 
 /// A random per-pixel cost map (spin iterations), constant per 4x4 block.
@@ -78,8 +81,10 @@ pub fn renderers(n: u32, width: u32, cost: &Arc<Vec<u32>>, tally: &Arc<Tally>) -
             tally: tally.clone(),
             records_per_piece: 2,
             fail_once: Mutex::new(HashSet::new()),
+            fail_always: HashSet::new(),
             hang: None,
             counter: Mutex::new(0),
+            calls: Mutex::new(0),
         })
         .collect()
 }
@@ -128,14 +133,19 @@ impl PieceRenderer for Synth {
     type Ambient = Amb;
 
     fn render(&self, piece: &Piece, io: &mut dyn PieceIo<Amb>) -> Result<PieceOutput, PieceError> {
+        let call = {
+            let mut c = self.calls.lock();
+            *c += 1;
+            *c - 1
+        };
         if let Some(h) = &self.hang {
-            if h.piece == piece.id.0 {
+            if h.nth == call {
                 let _ = h.started.send(piece.id.0);
                 let _ = h.release.recv();
                 return Err(PieceError::Render { piece: piece.id.0, reason: "released".into() });
             }
         }
-        if self.fail_once.lock().remove(&piece.id.0) {
+        if self.fail_once.lock().remove(&piece.id.0) || self.fail_always.contains(&piece.id.0) {
             return Err(PieceError::Render { piece: piece.id.0, reason: "synthetic failure".into() });
         }
         if let Some(b) = piece.boundary_below() {
