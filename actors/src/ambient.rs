@@ -78,7 +78,12 @@ pub struct AmbientStore<R: PieceRenderer> {
 impl<R: PieceRenderer> AmbientStore<R> {
     /// A store for `client`, sending batches of `batch` records (or fewer
     /// on a flush) to `server`, inserting into `renderer`.
-    pub fn new(client: ClientId, renderer: Arc<R>, server: Recipient<ToServer>, batch: usize) -> Self {
+    pub fn new(
+        client: ClientId,
+        renderer: Arc<R>,
+        server: Recipient<ToServer>,
+        batch: usize,
+    ) -> Self {
         let (tx, rx) = crossbeam_channel::unbounded::<Vec<R::Ambient>>();
         let (done_tx, done_rx) = tokio::sync::oneshot::channel();
         std::thread::Builder::new()
@@ -111,7 +116,10 @@ impl<R: PieceRenderer> AmbientStore<R> {
         let payload = match rmp_serde::to_vec(&records) {
             Ok(p) => p,
             Err(e) => {
-                tracing::error!("client {}: cannot encode ambient records: {e}", self.client.0);
+                tracing::error!(
+                    "client {}: cannot encode ambient records: {e}",
+                    self.client.0
+                );
                 return;
             }
         };
@@ -141,7 +149,11 @@ impl<R: PieceRenderer> AmbientStore<R> {
         match rmp_serde::from_slice::<Vec<R::Ambient>>(&batch.payload.0) {
             Ok(records) if records.len() == batch.count as usize => Some(records),
             _ => {
-                tracing::warn!("client {}: dropped a bad ambient batch from {}", self.client.0, batch.origin.0);
+                tracing::warn!(
+                    "client {}: dropped a bad ambient batch from {}",
+                    self.client.0,
+                    batch.origin.0
+                );
                 self.counts.invalid += 1;
                 None
             }
@@ -186,7 +198,10 @@ impl<R: PieceRenderer> Handler<Drain> for AmbientStore<R> {
     type Result = ();
     fn handle(&mut self, _: Drain, _: &mut Context<Self>) {
         self.flush();
-        self.server.do_send(ToServer::Drained { client: self.client, batches: self.next_seq });
+        self.server.do_send(ToServer::Drained {
+            client: self.client,
+            batches: self.next_seq,
+        });
     }
 }
 

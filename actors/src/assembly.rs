@@ -35,10 +35,23 @@ pub enum AssemblyError {
     Twice { frame: u32, x: u32, y: u32 },
     /// A pixel never came.
     #[error("frame {frame}: {missing} pixels never written, first at ({x}, {y})")]
-    Missing { frame: u32, missing: u64, x: u32, y: u32 },
+    Missing {
+        frame: u32,
+        missing: u64,
+        x: u32,
+        y: u32,
+    },
     /// A block that does not fit.
-    #[error("frame {frame}: block {rect:?} with {bytes} bytes does not fit a {width}x{height} frame")]
-    BadBlock { frame: u32, rect: Rect, bytes: usize, width: u32, height: u32 },
+    #[error(
+        "frame {frame}: block {rect:?} with {bytes} bytes does not fit a {width}x{height} frame"
+    )]
+    BadBlock {
+        frame: u32,
+        rect: Rect,
+        bytes: usize,
+        width: u32,
+        height: u32,
+    },
 }
 
 /// Frames being assembled.
@@ -53,7 +66,13 @@ impl Assembly {
     pub fn new(frames: u32, width: u32, height: u32) -> Assembly {
         let n = (width * height) as usize;
         Assembly {
-            frames: (0..frames).map(|_| FrameImage { width, height, rgb: vec![0.0; 3 * n] }).collect(),
+            frames: (0..frames)
+                .map(|_| FrameImage {
+                    width,
+                    height,
+                    rgb: vec![0.0; 3 * n],
+                })
+                .collect(),
             written: (0..frames).map(|_| vec![0; n]).collect(),
         }
     }
@@ -73,7 +92,13 @@ impl Assembly {
             && block.data.0.len() as u64 == 12 * r.area();
         if !fits {
             let bytes = block.data.0.len();
-            return Err(AssemblyError::BadBlock { frame, rect: r, bytes, width, height });
+            return Err(AssemblyError::BadBlock {
+                frame,
+                rect: r,
+                bytes,
+                width,
+                height,
+            });
         }
         for y in r.y0..r.y1 {
             for x in r.x0..r.x1 {
@@ -103,7 +128,12 @@ impl Assembly {
                 let first = w.iter().position(|&c| c == 0).unwrap_or(0) as u32;
                 let width = self.frames[f].width;
                 let (x, y) = (first % width, first / width);
-                return Err(AssemblyError::Missing { frame: f as u32, missing, x, y });
+                return Err(AssemblyError::Missing {
+                    frame: f as u32,
+                    missing,
+                    x,
+                    y,
+                });
             }
         }
         Ok(self.frames)
@@ -125,10 +155,17 @@ mod tests {
         a.write(0, &block(0, 0, 4, 1, 1.0)).unwrap();
         assert_eq!(
             a.write(0, &block(3, 0, 4, 2, 2.0)),
-            Err(AssemblyError::Twice { frame: 0, x: 3, y: 0 })
+            Err(AssemblyError::Twice {
+                frame: 0,
+                x: 3,
+                y: 0
+            })
         );
         let err = a.clone().finish().unwrap_err();
-        assert_eq!(err.to_string(), "frame 0: 4 pixels never written, first at (0, 1)");
+        assert_eq!(
+            err.to_string(),
+            "frame 0: 4 pixels never written, first at (0, 1)"
+        );
         a.write(0, &block(0, 1, 4, 2, 2.0)).unwrap();
         let f = a.finish().unwrap();
         assert_eq!(f[0].get(3, 0), [1.0; 3]);
@@ -138,10 +175,19 @@ mod tests {
     #[test]
     fn blocks_must_fit() {
         let mut a = Assembly::new(1, 4, 2);
-        assert!(matches!(a.write(0, &block(0, 0, 5, 1, 1.0)), Err(AssemblyError::BadBlock { .. })));
-        assert!(matches!(a.write(1, &block(0, 0, 1, 1, 1.0)), Err(AssemblyError::BadBlock { .. })));
+        assert!(matches!(
+            a.write(0, &block(0, 0, 5, 1, 1.0)),
+            Err(AssemblyError::BadBlock { .. })
+        ));
+        assert!(matches!(
+            a.write(1, &block(0, 0, 1, 1, 1.0)),
+            Err(AssemblyError::BadBlock { .. })
+        ));
         let mut short = block(0, 0, 2, 1, 1.0);
         short.data.0.pop();
-        assert!(matches!(a.write(0, &short), Err(AssemblyError::BadBlock { .. })));
+        assert!(matches!(
+            a.write(0, &short),
+            Err(AssemblyError::BadBlock { .. })
+        ));
     }
 }

@@ -12,7 +12,9 @@ use std::time::Duration;
 use actix::prelude::*;
 
 use crate::ambient::{AmbientStore, Drain, Finish, Flush, Incoming};
-use crate::messages::{ClientId, Hello, Piece, PieceId, SharedLine, ToClient, ToRelay, ToServer, PROTOCOL_VERSION};
+use crate::messages::{
+    ClientId, Hello, Piece, PieceId, SharedLine, ToClient, ToRelay, ToServer, PROTOCOL_VERSION,
+};
 use crate::relay::Relay;
 use crate::renderer::{PieceOutput, PieceRenderer};
 use crate::server::{Admit, Server};
@@ -36,7 +38,13 @@ pub struct ClientConfig {
 
 impl Default for ClientConfig {
     fn default() -> Self {
-        ClientConfig { name: "local".into(), threads: 1, prefetch: 1, heartbeat: Duration::from_millis(500), ambient_batch: 64 }
+        ClientConfig {
+            name: "local".into(),
+            threads: 1,
+            prefetch: 1,
+            heartbeat: Duration::from_millis(500),
+            ambient_batch: 64,
+        }
     }
 }
 
@@ -56,7 +64,7 @@ pub struct Client<R: PieceRenderer> {
     relay: Addr<Relay>,
     id: Option<ClientId>,
     store: Option<Addr<AmbientStore<R>>>,
-    pool: Option<WorkerPool>,
+    pool: Option<WorkerPool<R, Client<R>, AmbientStore<R>>>,
     lines: LineCache,
     queue: VecDeque<Piece>,
     reconciles: VecDeque<WorkItem>,
@@ -70,8 +78,17 @@ pub struct Client<R: PieceRenderer> {
 
 impl<R: PieceRenderer> Client<R> {
     /// A client rendering with `renderer` for `server`, relaying through `relay`.
-    pub fn new(renderer: Arc<R>, cfg: ClientConfig, server: Addr<Server>, relay: Addr<Relay>) -> Self {
-        let stats = ClientStats { name: cfg.name.clone(), threads: cfg.threads, ..ClientStats::default() };
+    pub fn new(
+        renderer: Arc<R>,
+        cfg: ClientConfig,
+        server: Addr<Server>,
+        relay: Addr<Relay>,
+    ) -> Self {
+        let stats = ClientStats {
+            name: cfg.name.clone(),
+            threads: cfg.threads,
+            ..ClientStats::default()
+        };
         Client {
             renderer,
             cfg,
@@ -134,7 +151,8 @@ impl<R: PieceRenderer> Client<R> {
         let key = (line.frame, line.boundary);
         self.lines.lock().entry(key).or_insert_with(|| line.clone());
         for (piece, output) in self.parked.remove(&key).unwrap_or_default() {
-            self.reconciles.push_back(WorkItem::Reconcile(piece, line.clone(), output));
+            self.reconciles
+                .push_back(WorkItem::Reconcile(piece, line.clone(), output));
         }
         self.dispatch();
     }
@@ -144,9 +162,9 @@ impl<R: PieceRenderer> Client<R> {
         self.stats.client = id.0;
         self.began = Some(std::time::Instant::now());
         let server = self.server.clone().recipient();
-        let store = AmbientStore::new(id, self.renderer.clone(), server, self.cfg.ambient_batch).start();
-        let pool = WorkerPool::start(
-            self.cfg.threads,
+        let store =
+            AmbientStore::new(id, self.renderer.clone(), server, self.cfg.ambient_batch).start();
+        let pool = WorkerPool::new(
             self.renderer.clone(),
             self.lines.clone(),
             ctx.address(),
@@ -155,7 +173,9 @@ impl<R: PieceRenderer> Client<R> {
         self.store = Some(store);
         self.pool = Some(pool);
         self.asked = self.slots(); // the server serves the first request itself
-        ctx.run_interval(self.cfg.heartbeat, move |c, _| c.send(ToServer::Heartbeat { client: id }));
+        ctx.run_interval(self.cfg.heartbeat, move |c, _| {
+            c.send(ToServer::Heartbeat { client: id })
+        });
     }
 
     fn shutdown(&mut self, ctx: &mut Context<Self>) {
@@ -189,8 +209,16 @@ impl<R: PieceRenderer> Actor for Client<R> {
     type Context = Context<Self>;
 
     fn started(&mut self, ctx: &mut Context<Self>) {
-        let hello = Hello { version: PROTOCOL_VERSION, name: self.cfg.name.clone(), threads: self.cfg.threads };
-        let admit = Admit { hello, slots: self.slots(), to: ctx.address().recipient() };
+        let hello = Hello {
+            version: PROTOCOL_VERSION,
+            name: self.cfg.name.clone(),
+            threads: self.cfg.threads,
+        };
+        let admit = Admit {
+            hello,
+            slots: self.slots(),
+            to: ctx.address().recipient(),
+        };
         self.server
             .send(admit)
             .into_actor(self)
@@ -231,7 +259,10 @@ impl<R: PieceRenderer> Handler<ToClient> for Client<R> {
                 });
                 self.stats.released += given.len() as u64;
                 if let Some(client) = self.id {
-                    self.send(ToServer::Released { client, pieces: given });
+                    self.send(ToServer::Released {
+                        client,
+                        pieces: given,
+                    });
                 }
                 self.ask();
             }
@@ -268,7 +299,9 @@ impl<R: PieceRenderer> Handler<WorkDone> for Client<R> {
                     let key = (msg.piece.frame, s.boundary);
                     let line = self.lines.lock().get(&key).cloned();
                     match line {
-                        Some(line) => self.reconciles.push_back(WorkItem::Reconcile(msg.piece, line, out)),
+                        Some(line) => self
+                            .reconciles
+                            .push_back(WorkItem::Reconcile(msg.piece, line, out)),
                         None => self.parked.entry(key).or_default().push((msg.piece, out)),
                     }
                 }
@@ -281,12 +314,21 @@ impl<R: PieceRenderer> Handler<WorkDone> for Client<R> {
                         s.do_send(Flush);
                     }
                     let (piece, pixels, counters) = (msg.piece.id, out.pixels, out.counters);
-                    self.send(ToServer::Done { client, piece, pixels, counters });
+                    self.send(ToServer::Done {
+                        client,
+                        piece,
+                        pixels,
+                        counters,
+                    });
                 }
             },
             Err(e) => {
                 self.stats.failed += 1;
-                self.send(ToServer::Failed { client, piece: msg.piece.id, error: e.to_string() });
+                self.send(ToServer::Failed {
+                    client,
+                    piece: msg.piece.id,
+                    error: e.to_string(),
+                });
             }
         }
         self.dispatch();
@@ -301,7 +343,10 @@ impl<R: PieceRenderer> Handler<Published> for Client<R> {
         let Some(client) = self.id else { return };
         self.stats.lines_published += 1;
         let line = msg.0;
-        let msg = ToRelay::Publish { client, line: line.clone() };
+        let msg = ToRelay::Publish {
+            client,
+            line: line.clone(),
+        };
         self.stats.messages_sent += 1;
         self.stats.bytes_sent += wire_size(&msg);
         self.relay.do_send(msg);

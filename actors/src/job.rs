@@ -62,10 +62,19 @@ pub enum JobError {
     BadBars(usize, u32),
     /// Nothing to render.
     #[error("empty job: {frames} frames of {width}x{height}")]
-    Empty { frames: u32, width: u32, height: u32 },
+    Empty {
+        frames: u32,
+        width: u32,
+        height: u32,
+    },
     /// Cost estimates do not match the bars.
     #[error("static strategy: {got} cost rows of {len} for {frames} frames of {bars} bars")]
-    BadCosts { got: usize, len: usize, frames: u32, bars: usize },
+    BadCosts {
+        got: usize,
+        len: usize,
+        frames: u32,
+        bars: usize,
+    },
     /// Zero windows asked for.
     #[error("--windows must be at least 1")]
     NoWindows,
@@ -88,18 +97,36 @@ impl Job {
     pub fn policy(&self) -> Result<Policy, JobError> {
         let (frames, w, h) = (self.frames, self.width, self.height);
         if frames == 0 || w == 0 || h == 0 {
-            return Err(JobError::Empty { frames, width: w, height: h });
+            return Err(JobError::Empty {
+                frames,
+                width: w,
+                height: h,
+            });
         }
-        let needs_bars = matches!(self.strategy, StrategyConfig::Static { .. } | StrategyConfig::Scanbar);
+        let needs_bars = matches!(
+            self.strategy,
+            StrategyConfig::Static { .. } | StrategyConfig::Scanbar
+        );
         if needs_bars && !bars_cover(&self.bars, h) {
             return Err(JobError::BadBars(self.bars.len(), h));
         }
         Ok(match &self.strategy {
-            StrategyConfig::Static { costs, clients, line_first, balance, .. } => {
+            StrategyConfig::Static {
+                costs,
+                clients,
+                line_first,
+                balance,
+                ..
+            } => {
                 let nb = self.bars.len();
                 if costs.len() != frames as usize || costs.iter().any(|c| c.len() != nb) {
                     let len = costs.first().map_or(0, |c| c.len());
-                    return Err(JobError::BadCosts { got: costs.len(), len, frames, bars: nb });
+                    return Err(JobError::BadCosts {
+                        got: costs.len(),
+                        len,
+                        frames,
+                        bars: nb,
+                    });
                 }
                 let ledger = Ledger::new(bar_pieces(frames, w, &self.bars), frames);
                 let pool = StaticPool::new(costs, *clients as usize, *line_first, *balance);
@@ -109,7 +136,8 @@ impl Job {
                 let ledger = Ledger::new(bar_pieces(frames, w, &self.bars), frames);
                 Policy::Scanbar(Core::new(ledger, ScanbarPool::new(self.bars.len() as u32)))
             }
-            StrategyConfig::Window { windows, order } | StrategyConfig::Animation { windows, order } => {
+            StrategyConfig::Window { windows, order }
+            | StrategyConfig::Animation { windows, order } => {
                 if *windows == 0 {
                     return Err(JobError::NoWindows);
                 }

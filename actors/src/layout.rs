@@ -52,7 +52,10 @@ pub struct BarSpan {
 pub fn uniform_bars(height: u32, ystep: u32) -> Vec<BarSpan> {
     let step = ystep.max(1);
     (0..height.div_ceil(step))
-        .map(|i| BarSpan { y0: i * step, y1: ((i + 1) * step).min(height) })
+        .map(|i| BarSpan {
+            y0: i * step,
+            y1: ((i + 1) * step).min(height),
+        })
         .collect()
 }
 
@@ -117,7 +120,12 @@ pub fn uniform_windows(width: u32, height: u32, n: u32) -> Vec<Rect> {
 pub fn bars_rect(width: u32, spans: &[BarSpan]) -> Rect {
     let y0 = spans.first().map_or(0, |s| s.y0);
     let y1 = spans.last().map_or(0, |s| s.y1);
-    Rect { x0: 0, y0, x1: width, y1 }
+    Rect {
+        x0: 0,
+        y0,
+        x1: width,
+        y1,
+    }
 }
 
 #[cfg(test)]
@@ -137,7 +145,11 @@ mod tests {
     fn window_grid_prefers_square_cells() {
         assert_eq!(window_grid(1000, 1000, 256), (16, 16));
         assert_eq!(window_grid(2000, 1000, 8), (4, 2));
-        assert_eq!(window_grid(100, 100, 7), (1, 7), "ties go to full-width bands");
+        assert_eq!(
+            window_grid(100, 100, 7),
+            (1, 7),
+            "ties go to full-width bands"
+        );
     }
 
     #[test]

@@ -24,13 +24,13 @@ pub mod worker;
 pub use assembly::FrameImage;
 pub use client::{Client, ClientConfig};
 pub use job::{Job, JobError, StrategyConfig};
-pub use local::{run_local, LocalJob};
-pub use server::{JobOutput, Server, ServerConfig};
 pub use layout::{BarSpan, Rect};
+pub use local::{run_local, LocalJob};
 pub use messages::{
     AmbientBatch, Blob, ClientId, LineAbove, Piece, PieceCounters, PieceId, PieceKind, PixelBlock,
     SharedLine,
 };
 pub use policy::window::WindowOrder;
 pub use renderer::{CostMeasure, PieceError, PieceIo, PieceOutput, PieceRenderer, Speculation};
+pub use server::{JobOutput, Server, ServerConfig};
 pub use stats::{ClientStats, JobStats};

@@ -33,7 +33,10 @@ impl<R: PieceRenderer> LocalJob<R> {
             .into_iter()
             .enumerate()
             .map(|(i, r)| {
-                let cfg = ClientConfig { name: format!("{}-{i}", client.name), ..client.clone() };
+                let cfg = ClientConfig {
+                    name: format!("{}-{i}", client.name),
+                    ..client.clone()
+                };
                 Client::new(r, cfg, handle.server.clone(), handle.relay.clone()).start()
             })
             .collect();
@@ -53,5 +56,7 @@ pub async fn run_local<R: PieceRenderer>(
     renderers: Vec<Arc<R>>,
     client: &ClientConfig,
 ) -> Result<JobOutput, JobError> {
-    LocalJob::start(job, server, renderers, client)?.finish().await
+    LocalJob::start(job, server, renderers, client)?
+        .finish()
+        .await
 }

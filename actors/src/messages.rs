@@ -107,7 +107,11 @@ impl Piece {
     /// The boundary whose line this piece expects from the relay, if any.
     pub fn boundary_above(&self) -> Option<u32> {
         match &self.kind {
-            PieceKind::Bars { first, line_above: LineAbove::Relay, .. } => Some(*first),
+            PieceKind::Bars {
+                first,
+                line_above: LineAbove::Relay,
+                ..
+            } => Some(*first),
             _ => None,
         }
     }
@@ -115,9 +119,12 @@ impl Piece {
     /// The boundary whose line this piece must publish, if any.
     pub fn boundary_below(&self) -> Option<u32> {
         match &self.kind {
-            PieceKind::Bars { first, spans, publish_below: true, .. } => {
-                Some(first + spans.len() as u32)
-            }
+            PieceKind::Bars {
+                first,
+                spans,
+                publish_below: true,
+                ..
+            } => Some(first + spans.len() as u32),
             _ => None,
         }
     }
@@ -154,7 +161,10 @@ impl PixelBlock {
                 data.extend_from_slice(&c.to_le_bytes());
             }
         }
-        PixelBlock { rect, data: Blob(data) }
+        PixelBlock {
+            rect,
+            data: Blob(data),
+        }
     }
 
     /// The RGB triple at index `i` (row-major over `rect`).
@@ -207,11 +217,23 @@ pub enum ToServer {
     /// Ready for `n` more pieces.
     Want { client: ClientId, n: u32 },
     /// A piece's pixels.
-    Done { client: ClientId, piece: PieceId, pixels: PixelBlock, counters: PieceCounters },
+    Done {
+        client: ClientId,
+        piece: PieceId,
+        pixels: PixelBlock,
+        counters: PieceCounters,
+    },
     /// A piece could not be rendered; it goes back to the pool.
-    Failed { client: ClientId, piece: PieceId, error: String },
+    Failed {
+        client: ClientId,
+        piece: PieceId,
+        error: String,
+    },
     /// Answer to [`ToClient::Revoke`]: the pieces given up (not started).
-    Released { client: ClientId, pieces: Vec<PieceId> },
+    Released {
+        client: ClientId,
+        pieces: Vec<PieceId>,
+    },
     /// New ambient records from this client's store.
     Ambient(AmbientBatch),
     /// Still alive.
@@ -219,7 +241,10 @@ pub enum ToServer {
     /// Answer to [`ToClient::Drain`]: all local records sent, in `batches` batches.
     Drained { client: ClientId, batches: u64 },
     /// Final statistics, answer to [`ToClient::Shutdown`].
-    Bye { client: ClientId, stats: crate::stats::ClientStats },
+    Bye {
+        client: ClientId,
+        stats: crate::stats::ClientStats,
+    },
 }
 
 /// Messages to the scanline-relay.
@@ -228,7 +253,11 @@ pub enum ToRelay {
     /// A base line computed by `client`.
     Publish { client: ClientId, line: SharedLine },
     /// The piece needing the line at (`frame`, `boundary`) is now on `to`.
-    Route { frame: u32, boundary: u32, to: ClientId },
+    Route {
+        frame: u32,
+        boundary: u32,
+        to: ClientId,
+    },
 }
 
 /// Messages to a client.

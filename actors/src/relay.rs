@@ -96,7 +96,11 @@ impl Handler<ToRelay> for Relay {
                 self.lines.insert(key, (client, line));
                 self.forward(key);
             }
-            ToRelay::Route { frame, boundary, to } => {
+            ToRelay::Route {
+                frame,
+                boundary,
+                to,
+            } => {
                 let key = (frame, boundary);
                 if self.routes.insert(key, to) != Some(to) {
                     self.forward(key);

@@ -131,5 +131,7 @@ pub fn estimate_frames<R: PieceRenderer>(
     rays_per_bar: u32,
     by: CostMeasure,
 ) -> Vec<Vec<f64>> {
-    (0..frames).map(|f| renderer.estimate_cost(f, bars, rays_per_bar, by)).collect()
+    (0..frames)
+        .map(|f| renderer.estimate_cost(f, bars, rays_per_bar, by))
+        .collect()
 }

@@ -59,7 +59,12 @@ impl CostMap {
 
     /// The cost of the whole frame.
     pub fn total(&self) -> f64 {
-        self.cost(&Rect { x0: 0, y0: 0, x1: self.width, y1: self.height })
+        self.cost(&Rect {
+            x0: 0,
+            y0: 0,
+            x1: self.width,
+            y1: self.height,
+        })
     }
 }
 
@@ -152,13 +157,20 @@ struct Sim<'a> {
     report: SimReport,
     /// (frame, boundary) -> publisher, for lines not yet forwarded.
     lines: BTreeMap<(u32, u32), ClientId>,
+    /// (frame, boundary) -> the piece that needs that line.
+    needs: BTreeMap<(u32, u32), PieceId>,
 }
 
 /// Runs `job` on simulated clients whose pixels cost what `maps` say
 /// (`maps[frame % maps.len()]`), and reports what happened.
 pub fn simulate(job: &Job, maps: &[CostMap], cfg: &SimConfig) -> Result<SimReport, JobError> {
     let policy = job.policy()?;
-    let sequential = policy.ledger().pieces().iter().map(|p| piece_cost(maps, p)).sum();
+    let sequential = policy
+        .ledger()
+        .pieces()
+        .iter()
+        .map(|p| piece_cost(maps, p))
+        .sum();
     let mut sim = Sim {
         cfg: *cfg,
         maps,
@@ -167,15 +179,30 @@ pub fn simulate(job: &Job, maps: &[CostMap], cfg: &SimConfig) -> Result<SimRepor
         seq: 0,
         now: 0.0,
         clients: (0..cfg.clients).map(|_| SimClient::default()).collect(),
-        report: SimReport { sequential, ..SimReport::default() },
+        report: SimReport {
+            sequential,
+            ..SimReport::default()
+        },
         lines: BTreeMap::new(),
+        needs: BTreeMap::new(),
     };
+    for p in sim.policy.ledger().pieces() {
+        if let Some(b) = p.boundary_above() {
+            sim.needs.insert((p.frame, b), p.id);
+        }
+    }
     let slots = cfg.threads + cfg.prefetch;
+    // As the server does once `start_after` clients are in: all joins, then
+    // every client's first request.
     for c in 0..cfg.clients {
-        let c = ClientId(c);
-        sim.server(Event::Joined(c))?;
-        sim.clients[c.0 as usize].asked = slots;
-        sim.server(Event::Want { client: c, n: slots })?;
+        sim.server(Event::Joined(ClientId(c)))?;
+    }
+    for c in 0..cfg.clients {
+        sim.clients[c as usize].asked = slots;
+        sim.server(Event::Want {
+            client: ClientId(c),
+            n: slots,
+        })?;
     }
     while let Some(t) = sim.heap.pop() {
         sim.now = t.at;
@@ -192,9 +219,17 @@ pub fn simulate(job: &Job, maps: &[CostMap], cfg: &SimConfig) -> Result<SimRepor
     let mut r = sim.report;
     r.makespan = sim.now;
     let workers = (cfg.clients * cfg.threads) as f64;
-    r.speedup = if r.makespan > 0.0 { r.sequential / r.makespan } else { 0.0 };
+    r.speedup = if r.makespan > 0.0 {
+        r.sequential / r.makespan
+    } else {
+        0.0
+    };
     r.efficiency = r.speedup / workers.max(1.0);
-    r.idle_secs = sim.clients.iter().map(|c| cfg.threads as f64 * r.makespan - c.busy).sum();
+    r.idle_secs = sim
+        .clients
+        .iter()
+        .map(|c| cfg.threads as f64 * r.makespan - c.busy)
+        .sum();
     Ok(r)
 }
 
@@ -208,7 +243,11 @@ impl Sim<'_> {
         self.report.bytes += bytes;
         self.seq += 1;
         let at = self.now + self.cfg.latency + bytes as f64 / self.cfg.bandwidth;
-        self.heap.push(Timed { at, seq: self.seq, kind });
+        self.heap.push(Timed {
+            at,
+            seq: self.seq,
+            kind,
+        });
     }
 
     fn server(&mut self, ev: Event) -> Result<(), JobError> {
@@ -254,13 +293,19 @@ impl Sim<'_> {
 
     fn start(&mut self, c: ClientId) {
         while self.clients[c.0 as usize].running < self.cfg.threads {
-            let Some(p) = self.clients[c.0 as usize].queue.pop_front() else { break };
+            let Some(p) = self.clients[c.0 as usize].queue.pop_front() else {
+                break;
+            };
             let cost = piece_cost(self.maps, &p);
             let cl = &mut self.clients[c.0 as usize];
             cl.running += 1;
             cl.busy += cost;
             self.seq += 1;
-            self.heap.push(Timed { at: self.now + cost, seq: self.seq, kind: Kind::WorkerDone(c, p) });
+            self.heap.push(Timed {
+                at: self.now + cost,
+                seq: self.seq,
+                kind: Kind::WorkerDone(c, p),
+            });
         }
     }
 
@@ -275,7 +320,13 @@ impl Sim<'_> {
             !give
         });
         let bytes = 16 + 8 * given.len() as u64;
-        self.send(bytes, Kind::ToServer(Event::Released { client: c, pieces: given }));
+        self.send(
+            bytes,
+            Kind::ToServer(Event::Released {
+                client: c,
+                pieces: given,
+            }),
+        );
         self.ask(c);
     }
 
@@ -285,19 +336,22 @@ impl Sim<'_> {
             self.publish_line(c, p.frame, b);
         }
         let bytes = 12 * p.rect.area() + 40;
-        self.send(bytes, Kind::ToServer(Event::Finished { client: c, piece: p.id }));
+        self.send(
+            bytes,
+            Kind::ToServer(Event::Finished {
+                client: c,
+                piece: p.id,
+            }),
+        );
         self.start(c);
         self.ask(c);
     }
 
     fn publish_line(&mut self, from: ClientId, frame: u32, boundary: u32) {
         let needer = self
-            .policy
-            .ledger()
-            .pieces()
-            .iter()
-            .find(|q| q.frame == frame && q.boundary_above() == Some(boundary))
-            .and_then(|q| self.policy.ledger().owner(q.id));
+            .needs
+            .get(&(frame, boundary))
+            .and_then(|&id| self.policy.ledger().owner(id));
         if needer == Some(from) {
             return; // stays on the client
         }

@@ -105,7 +105,12 @@ mod tests {
 
     #[test]
     fn pixel_blocks_travel_as_one_binary_value() {
-        let rect = Rect { x0: 0, y0: 0, x1: 100, y1: 100 };
+        let rect = Rect {
+            x0: 0,
+            y0: 0,
+            x1: 100,
+            y1: 100,
+        };
         let rgb = vec![[0.5f32, 1.0, 2.0]; 100 * 100];
         let block = PixelBlock::from_rgb(rect, &rgb);
         assert_eq!(block.data.0.len(), 120_000);
@@ -128,7 +133,11 @@ mod tests {
     fn stats_serialise_to_json() {
         let s = JobStats {
             strategy: "window".into(),
-            clients: vec![ClientStats { client: 3, rays: 7, ..Default::default() }],
+            clients: vec![ClientStats {
+                client: 3,
+                rays: 7,
+                ..Default::default()
+            }],
             ..Default::default()
         };
         let j = serde_json::to_string(&s).unwrap();

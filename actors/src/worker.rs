@@ -1,14 +1,14 @@
-//! A client's render threads: plain std threads fed through a channel, so
-//! that no CPU work ever runs on an actix arbiter thread (actix's own advice:
-//! `SyncArbiter` in examples/fibonacci.rs). Each thread runs the renderer on
-//! one piece at a time and reports back to the client actor by message.
+//! A client's render threads: every piece runs on a thread of tokio's
+//! blocking pool, so that no CPU work ever runs on an actix arbiter thread
+//! (actix's own advice, `SyncArbiter` in examples/fibonacci.rs, for the same
+//! reason). A thread runs the renderer on one piece and reports back to the
+//! client actor by message.
 
 use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use actix::{Actor, Addr, Handler, Message};
-use crossbeam_channel::{Receiver, Sender};
 use parking_lot::Mutex;
 
 use crate::messages::SharedLine;
@@ -87,49 +87,19 @@ where
     }
 }
 
-/// The worker threads of one client. Dropping it lets the threads end once
-/// their current item is done.
-pub struct WorkerPool {
-    tx: Sender<WorkItem>,
+/// The render threads of one client: each work item runs as one task on
+/// tokio's blocking pool (std threads beside the actix arbiter), and the
+/// client keeps at most `threads` of them running. Under tokio's paused test
+/// clock a running blocking task also holds virtual time still, so a client
+/// busy rendering never looks silent to the server.
+pub struct WorkerPool<R: PieceRenderer, C: Actor, S: Actor> {
+    renderer: Arc<R>,
+    lines: LineCache,
+    client: Addr<C>,
+    store: Addr<S>,
 }
 
-impl WorkerPool {
-    /// Starts `threads` threads rendering with `renderer`, reporting to
-    /// `client` and handing ambient records to `store`.
-    pub fn start<R, C, S>(
-        threads: u32,
-        renderer: Arc<R>,
-        lines: LineCache,
-        client: Addr<C>,
-        store: Addr<S>,
-    ) -> WorkerPool
-    where
-        R: PieceRenderer,
-        C: Actor + Handler<Published> + Handler<WorkDone>,
-        C::Context: actix::dev::ToEnvelope<C, Published> + actix::dev::ToEnvelope<C, WorkDone>,
-        S: Actor + Handler<LocalRecords<R::Ambient>>,
-        S::Context: actix::dev::ToEnvelope<S, LocalRecords<R::Ambient>>,
-    {
-        let (tx, rx) = crossbeam_channel::unbounded::<WorkItem>();
-        for i in 0..threads.max(1) {
-            let (rx, renderer, lines) = (rx.clone(), renderer.clone(), lines.clone());
-            let (client, store) = (client.clone(), store.clone());
-            std::thread::Builder::new()
-                .name(format!("radfarm-worker-{i}"))
-                .spawn(move || work(&rx, &*renderer, &lines, &client, &store))
-                .expect("spawn a worker thread");
-        }
-        WorkerPool { tx }
-    }
-
-    /// Queues an item for the next free thread.
-    pub fn submit(&self, item: WorkItem) {
-        // The threads only end when the pool is dropped, so this cannot fail.
-        let _ = self.tx.send(item);
-    }
-}
-
-fn work<R, C, S>(rx: &Receiver<WorkItem>, renderer: &R, lines: &LineCache, client: &Addr<C>, store: &Addr<S>)
+impl<R, C, S> WorkerPool<R, C, S>
 where
     R: PieceRenderer,
     C: Actor + Handler<Published> + Handler<WorkDone>,
@@ -137,21 +107,70 @@ where
     S: Actor + Handler<LocalRecords<R::Ambient>>,
     S::Context: actix::dev::ToEnvelope<S, LocalRecords<R::Ambient>>,
 {
-    while let Ok(item) = rx.recv() {
-        let t0 = Instant::now();
-        let (piece, reconcile, result) = match item {
-            WorkItem::Render(piece) => {
-                let mut io = WorkerIo { piece: &piece, lines, client, store };
-                let r = renderer.render(&piece, &mut io);
-                (piece, false, r)
-            }
-            WorkItem::Reconcile(piece, line, output) => {
-                let mut io = WorkerIo { piece: &piece, lines, client, store };
-                let r = renderer.reconcile(&piece, &line, output, &mut io);
-                (piece, true, r)
-            }
-        };
-        let busy = t0.elapsed();
-        client.do_send(WorkDone { piece, reconcile, result, busy });
+    /// A pool rendering with `renderer`, reporting to `client` and handing
+    /// ambient records to `store`.
+    pub fn new(renderer: Arc<R>, lines: LineCache, client: Addr<C>, store: Addr<S>) -> Self {
+        WorkerPool {
+            renderer,
+            lines,
+            client,
+            store,
+        }
+    }
+
+    /// Runs an item on a blocking thread; its result comes back to the
+    /// client as [`WorkDone`]. Must be called inside a tokio runtime.
+    pub fn submit(&self, item: WorkItem) {
+        let (renderer, lines) = (self.renderer.clone(), self.lines.clone());
+        let (client, store) = (self.client.clone(), self.store.clone());
+        tokio::task::spawn_blocking(move || {
+            let done = work(item, &*renderer, &lines, &client, &store);
+            client.do_send(done);
+        });
+    }
+}
+
+fn work<R, C, S>(
+    item: WorkItem,
+    renderer: &R,
+    lines: &LineCache,
+    client: &Addr<C>,
+    store: &Addr<S>,
+) -> WorkDone
+where
+    R: PieceRenderer,
+    C: Actor + Handler<Published>,
+    C::Context: actix::dev::ToEnvelope<C, Published>,
+    S: Actor + Handler<LocalRecords<R::Ambient>>,
+    S::Context: actix::dev::ToEnvelope<S, LocalRecords<R::Ambient>>,
+{
+    let t0 = Instant::now();
+    let (piece, reconcile, result) = match item {
+        WorkItem::Render(piece) => {
+            let mut io = WorkerIo {
+                piece: &piece,
+                lines,
+                client,
+                store,
+            };
+            let r = renderer.render(&piece, &mut io);
+            (piece, false, r)
+        }
+        WorkItem::Reconcile(piece, line, output) => {
+            let mut io = WorkerIo {
+                piece: &piece,
+                lines,
+                client,
+                store,
+            };
+            let r = renderer.reconcile(&piece, &line, output, &mut io);
+            (piece, true, r)
+        }
+    };
+    WorkDone {
+        piece,
+        reconcile,
+        result,
+        busy: t0.elapsed(),
     }
 }

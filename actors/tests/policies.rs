@@ -4,11 +4,11 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use rand::{Rng, SeedableRng};
 use radfarm_actors::layout::uniform_bars;
 use radfarm_actors::policy::static_split::partition;
 use radfarm_actors::policy::{Command, Event, Policy};
 use radfarm_actors::{ClientId, CostMeasure, Job, PieceId, StrategyConfig, WindowOrder};
+use rand::{Rng, SeedableRng};
 
 fn static_job(costs: Vec<f64>, clients: u32, line_first: bool) -> Job {
     let n = costs.len() as u32;
@@ -20,13 +20,21 @@ fn static_job(costs: Vec<f64>, clients: u32, line_first: bool) -> Job {
         line_first,
         balance: true,
     };
-    Job { frames: 1, width: 8, height: n * 2, bars: uniform_bars(n * 2, 2), strategy }
+    Job {
+        frames: 1,
+        width: 8,
+        height: n * 2,
+        bars: uniform_bars(n * 2, 2),
+        strategy,
+    }
 }
 
 fn assigned(out: &[Command], to: ClientId) -> Vec<u64> {
     out.iter()
         .flat_map(|c| match c {
-            Command::Assign { client, pieces } if *client == to => pieces.iter().map(|p| p.id.0).collect(),
+            Command::Assign { client, pieces } if *client == to => {
+                pieces.iter().map(|p| p.id.0).collect()
+            }
             _ => vec![],
         })
         .collect()
@@ -37,11 +45,18 @@ fn partition_equalises_estimated_cost() {
     let costs = [1.0, 1.0, 1.0, 1.0, 8.0, 1.0, 1.0, 1.0, 1.0, 4.0];
     let cuts = partition(&costs, 3);
     assert_eq!(cuts.len(), 4);
-    let sums: Vec<f64> = cuts.windows(2).map(|w| costs[w[0]..w[1]].iter().sum()).collect();
+    let sums: Vec<f64> = cuts
+        .windows(2)
+        .map(|w| costs[w[0]..w[1]].iter().sum())
+        .collect();
     assert_eq!(sums.iter().sum::<f64>(), 20.0);
     assert!(sums.iter().all(|&s| s <= 9.0), "{cuts:?} {sums:?}");
     assert_eq!(partition(&[1.0; 12], 4), vec![0, 3, 6, 9, 12]);
-    assert_eq!(partition(&[1.0; 2], 5), vec![0, 1, 2], "never more groups than bars");
+    assert_eq!(
+        partition(&[1.0; 2], 5),
+        vec![0, 1, 2],
+        "never more groups than bars"
+    );
 }
 
 #[test]
@@ -51,9 +66,17 @@ fn static_hands_each_client_its_group_shared_line_first() {
     for c in 0..3 {
         out.extend(p.handle(Event::Joined(ClientId(c))));
     }
-    assert_eq!(assigned(&out, ClientId(0)), vec![2, 0, 1], "bar 2 holds the line shared with bar 3");
+    assert_eq!(
+        assigned(&out, ClientId(0)),
+        vec![2, 0, 1],
+        "bar 2 holds the line shared with bar 3"
+    );
     assert_eq!(assigned(&out, ClientId(1)), vec![5, 3, 4]);
-    assert_eq!(assigned(&out, ClientId(2)), vec![6, 7, 8], "the last group shares no line below");
+    assert_eq!(
+        assigned(&out, ClientId(2)),
+        vec![6, 7, 8],
+        "the last group shares no line below"
+    );
 }
 
 #[test]
@@ -65,48 +88,103 @@ fn static_load_balancing_moves_half_of_the_remaining_bars() {
     p.handle(Event::Want { client: a, n: 2 });
     p.handle(Event::Want { client: b, n: 2 });
     // b finishes one bar; a finishes all six of its own.
-    p.handle(Event::Finished { client: b, piece: PieceId(6) });
+    p.handle(Event::Finished {
+        client: b,
+        piece: PieceId(6),
+    });
     let mut out = Vec::new();
     for id in 0..6 {
-        out = p.handle(Event::Finished { client: a, piece: PieceId(id) });
+        out = p.handle(Event::Finished {
+            client: a,
+            piece: PieceId(id),
+        });
     }
-    let revoke = |pieces: &[u64]| vec![Command::Revoke { client: b, pieces: pieces.iter().map(|&i| PieceId(i)).collect() }];
-    assert_eq!(out, revoke(&[10, 11]), "b has 5 bars left (7 to 11): the last 2 move");
-    out = p.handle(Event::Released { client: b, pieces: vec![PieceId(10), PieceId(11)] });
+    let revoke = |pieces: &[u64]| {
+        vec![Command::Revoke {
+            client: b,
+            pieces: pieces.iter().map(|&i| PieceId(i)).collect(),
+        }]
+    };
+    assert_eq!(
+        out,
+        revoke(&[10, 11]),
+        "b has 5 bars left (7 to 11): the last 2 move"
+    );
+    out = p.handle(Event::Released {
+        client: b,
+        pieces: vec![PieceId(10), PieceId(11)],
+    });
     assert_eq!(assigned(&out, a), vec![10, 11]);
     assert_eq!(p.ledger().held(b), &[PieceId(7), PieceId(8), PieceId(9)]);
     for id in [10, 11] {
-        out = p.handle(Event::Finished { client: a, piece: PieceId(id) });
+        out = p.handle(Event::Finished {
+            client: a,
+            piece: PieceId(id),
+        });
     }
     assert_eq!(out, revoke(&[9]), "3 left: 1 moves");
-    out = p.handle(Event::Released { client: b, pieces: vec![PieceId(9)] });
+    out = p.handle(Event::Released {
+        client: b,
+        pieces: vec![PieceId(9)],
+    });
     assert_eq!(assigned(&out, a), vec![9]);
-    out = p.handle(Event::Finished { client: a, piece: PieceId(9) });
+    out = p.handle(Event::Finished {
+        client: a,
+        piece: PieceId(9),
+    });
     assert_eq!(out, revoke(&[8]), "2 left: 1 moves");
-    out = p.handle(Event::Released { client: b, pieces: vec![] });
-    assert!(out.is_empty(), "b had started it: a stays idle, b is spared");
-    out = p.handle(Event::Finished { client: b, piece: PieceId(7) });
+    out = p.handle(Event::Released {
+        client: b,
+        pieces: vec![],
+    });
+    assert!(
+        out.is_empty(),
+        "b had started it: a stays idle, b is spared"
+    );
+    out = p.handle(Event::Finished {
+        client: b,
+        piece: PieceId(7),
+    });
     assert!(out.is_empty(), "one bar left: no move {out:?}");
-    p.handle(Event::Finished { client: b, piece: PieceId(8) });
+    p.handle(Event::Finished {
+        client: b,
+        piece: PieceId(8),
+    });
     assert!(p.complete());
 }
 
 fn policy_for(strategy: usize, frames: u32, clients: u32) -> Policy {
     let bars = uniform_bars(40, 4);
     let strategy = match strategy {
-        0 => StrategyConfig::Window { windows: 16, order: WindowOrder::Random(3) },
-        1 => StrategyConfig::Animation { windows: 16, order: WindowOrder::Backward },
+        0 => StrategyConfig::Window {
+            windows: 16,
+            order: WindowOrder::Random(3),
+        },
+        1 => StrategyConfig::Animation {
+            windows: 16,
+            order: WindowOrder::Backward,
+        },
         2 => StrategyConfig::Scanbar,
         _ => StrategyConfig::Static {
             estimate_rays: 5,
             estimate_by: CostMeasure::Rays,
-            costs: (0..frames).map(|f| (0..10).map(|b| 1.0 + ((b * 7 + f) % 5) as f64).collect()).collect(),
+            costs: (0..frames)
+                .map(|f| (0..10).map(|b| 1.0 + ((b * 7 + f) % 5) as f64).collect())
+                .collect(),
             clients,
             line_first: true,
             balance: true,
         },
     };
-    Job { frames, width: 40, height: 40, bars, strategy }.policy().unwrap()
+    Job {
+        frames,
+        width: 40,
+        height: 40,
+        bars,
+        strategy,
+    }
+    .policy()
+    .unwrap()
 }
 
 /// Random clients joining, finishing, failing, releasing and dying, in
@@ -130,10 +208,13 @@ fn a_storm_of_events_finishes_every_piece_once() {
             }
             for cmd in inbox.drain(..) {
                 match cmd {
-                    Command::Assign { client, pieces } => {
-                        held.entry(client).or_default().extend(pieces.iter().map(|p| p.id))
+                    Command::Assign { client, pieces } => held
+                        .entry(client)
+                        .or_default()
+                        .extend(pieces.iter().map(|p| p.id)),
+                    Command::Revoke { client, pieces } => {
+                        revoked.entry(client).or_default().extend(pieces)
                     }
-                    Command::Revoke { client, pieces } => revoked.entry(client).or_default().extend(pieces),
                     Command::Abort(why) => panic!("seed {seed}: {why}"),
                 }
             }
@@ -144,14 +225,23 @@ fn a_storm_of_events_finishes_every_piece_once() {
                 next += 1;
                 held.insert(c, Vec::new());
                 inbox.extend(p.handle(Event::Joined(c)));
-                Event::Want { client: c, n: rng.random_range(1..4) }
+                Event::Want {
+                    client: c,
+                    n: rng.random_range(1..4),
+                }
             } else {
                 let c = live[rng.random_range(0..live.len())];
                 let h = held.get_mut(&c).unwrap();
                 if let Some(ids) = revoked.remove(&c) {
-                    let give: Vec<PieceId> = ids.into_iter().filter(|id| h.contains(id) && rng.random_bool(0.7)).collect();
+                    let give: Vec<PieceId> = ids
+                        .into_iter()
+                        .filter(|id| h.contains(id) && rng.random_bool(0.7))
+                        .collect();
                     h.retain(|id| !give.contains(id));
-                    Event::Released { client: c, pieces: give }
+                    Event::Released {
+                        client: c,
+                        pieces: give,
+                    }
                 } else if roll < 5 && live.len() > 1 {
                     held.remove(&c);
                     Event::Lost(c)
@@ -160,19 +250,33 @@ fn a_storm_of_events_finishes_every_piece_once() {
                 } else {
                     let id = h.remove(rng.random_range(0..h.len()));
                     if roll < 10 {
-                        inbox.extend(p.handle(Event::Failed { client: c, piece: id }));
+                        inbox.extend(p.handle(Event::Failed {
+                            client: c,
+                            piece: id,
+                        }));
                         Event::Want { client: c, n: 1 }
                     } else {
                         assert_eq!(p.ledger().owner(id), Some(c), "seed {seed}");
-                        assert!(finished.insert(id), "seed {seed}: piece {id:?} finished twice");
-                        inbox.extend(p.handle(Event::Finished { client: c, piece: id }));
+                        assert!(
+                            finished.insert(id),
+                            "seed {seed}: piece {id:?} finished twice"
+                        );
+                        inbox.extend(p.handle(Event::Finished {
+                            client: c,
+                            piece: id,
+                        }));
                         Event::Want { client: c, n: 1 }
                     }
                 }
             };
             inbox.extend(p.handle(event));
         }
-        assert!(p.complete(), "seed {seed} strategy {strategy}: {} of {} done", p.ledger().done(), p.ledger().pieces().len());
+        assert!(
+            p.complete(),
+            "seed {seed} strategy {strategy}: {} of {} done",
+            p.ledger().done(),
+            p.ledger().pieces().len()
+        );
         assert_eq!(finished.len(), p.ledger().pieces().len());
     }
 }

@@ -78,6 +78,14 @@ impl Ledger {
         self.held.get(&client).map_or(&[], |v| v.as_slice())
     }
 
+    /// Clients holding pieces, in id order, with their pieces.
+    pub fn holders(&self) -> impl Iterator<Item = (ClientId, &[PieceId])> {
+        self.held
+            .iter()
+            .filter(|(_, v)| !v.is_empty())
+            .map(|(&c, v)| (c, v.as_slice()))
+    }
+
     /// Number of pieces `client` holds.
     pub fn outstanding(&self, client: ClientId) -> usize {
         self.held(client).len()
@@ -138,7 +146,10 @@ impl Ledger {
 
     /// The lowest frame with pieces not yet done.
     pub fn current_frame(&self) -> Option<u32> {
-        self.left_in_frame.iter().position(|&n| n > 0).map(|f| f as u32)
+        self.left_in_frame
+            .iter()
+            .position(|&n| n > 0)
+            .map(|f| f as u32)
     }
 
     /// Pieces done.

@@ -28,7 +28,10 @@ pub enum Event {
     /// A client's piece failed.
     Failed { client: ClientId, piece: PieceId },
     /// A client gave back these revoked pieces (those it had not started).
-    Released { client: ClientId, pieces: Vec<PieceId> },
+    Released {
+        client: ClientId,
+        pieces: Vec<PieceId>,
+    },
     /// A client stopped answering or left.
     Lost(ClientId),
     /// A clock tick (policies may use it; none needs it yet).
@@ -39,9 +42,15 @@ pub enum Event {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
     /// Send these pieces to the client, to render in this order.
-    Assign { client: ClientId, pieces: Vec<Piece> },
+    Assign {
+        client: ClientId,
+        pieces: Vec<Piece>,
+    },
     /// Ask the client to give these pieces back if not started.
-    Revoke { client: ClientId, pieces: Vec<PieceId> },
+    Revoke {
+        client: ClientId,
+        pieces: Vec<PieceId>,
+    },
     /// The job cannot finish.
     Abort(String),
 }
@@ -57,7 +66,10 @@ pub fn assign(ledger: &mut Ledger, out: &mut Vec<Command>, client: ClientId, id:
             return;
         }
     }
-    out.push(Command::Assign { client, pieces: vec![piece] });
+    out.push(Command::Assign {
+        client,
+        pieces: vec![piece],
+    });
 }
 
 /// A strategy's choice of pieces. Hooks get the ledger to read and assign.
@@ -68,8 +80,9 @@ pub trait Pool {
     fn requeue(&mut self, ledger: &Ledger, ids: &[PieceId]);
     /// A client joined (the static strategy hands out a partition here).
     fn joined(&mut self, _ledger: &mut Ledger, _client: ClientId, _out: &mut Vec<Command>) {}
-    /// A client holds nothing and nothing is pooled for it.
-    fn idle(&mut self, _ledger: &mut Ledger, _client: ClientId, _out: &mut Vec<Command>) {}
+    /// These clients want work, hold nothing, and nothing is pooled for
+    /// them (in client order).
+    fn idle(&mut self, _ledger: &mut Ledger, _idle: &[ClientId], _out: &mut Vec<Command>) {}
     /// A piece was accepted.
     fn finished(&mut self, _ledger: &Ledger, _client: ClientId, _piece: PieceId) {}
     /// A client released revoked pieces (already unassigned in the ledger).
@@ -105,7 +118,13 @@ pub struct Core<P> {
 impl<P: Pool> Core<P> {
     /// A driver over `ledger` with strategy `pool`.
     pub fn new(ledger: Ledger, pool: P) -> Core<P> {
-        Core { ledger, pool, demand: BTreeMap::new(), live: BTreeSet::new(), aborted: false }
+        Core {
+            ledger,
+            pool,
+            demand: BTreeMap::new(),
+            live: BTreeSet::new(),
+            aborted: false,
+        }
     }
 
     /// Feeds one event; appends the resulting commands to `out`.
@@ -123,6 +142,7 @@ impl<P: Pool> Core<P> {
                 if self.live.contains(&client) {
                     *self.demand.entry(client).or_default() += n;
                     self.serve(client, out);
+                    self.idle_pass(out);
                 }
             }
             Event::Finished { client, piece } => {
@@ -135,7 +155,10 @@ impl<P: Pool> Core<P> {
                 if let Some(tries) = self.ledger.unassign(piece, client) {
                     if tries >= MAX_ATTEMPTS {
                         self.aborted = true;
-                        out.push(Command::Abort(format!("piece {} failed {tries} times", piece.0)));
+                        out.push(Command::Abort(format!(
+                            "piece {} failed {tries} times",
+                            piece.0
+                        )));
                         return;
                     }
                     self.pool.requeue(&self.ledger, &[piece]);
@@ -143,8 +166,10 @@ impl<P: Pool> Core<P> {
                 }
             }
             Event::Released { client, pieces } => {
-                let ids: Vec<PieceId> =
-                    pieces.into_iter().filter(|&p| self.ledger.unassign(p, client).is_some()).collect();
+                let ids: Vec<PieceId> = pieces
+                    .into_iter()
+                    .filter(|&p| self.ledger.unassign(p, client).is_some())
+                    .collect();
                 let back = self.pool.released(&mut self.ledger, client, ids, out);
                 self.pool.requeue(&self.ledger, &back);
                 self.serve_all(out);
@@ -184,20 +209,39 @@ impl<P: Pool> Core<P> {
             }
         }
         self.demand.insert(client, want);
-        if want > 0 && self.ledger.outstanding(client) == 0 {
-            let before = out.len();
-            self.pool.idle(&mut self.ledger, client, out);
-            if self.ledger.outstanding(client) > 0 && out.len() > before {
-                self.demand.insert(client, 0);
+    }
+
+    /// Lets the pool act for clients that want work and hold none (the
+    /// static strategy's load balancing).
+    fn idle_pass(&mut self, out: &mut Vec<Command>) {
+        let idle: Vec<ClientId> = self
+            .demand
+            .iter()
+            .filter(|&(c, &n)| n > 0 && self.ledger.outstanding(*c) == 0)
+            .map(|(&c, _)| c)
+            .collect();
+        if idle.is_empty() {
+            return;
+        }
+        self.pool.idle(&mut self.ledger, &idle, out);
+        for c in idle {
+            if self.ledger.outstanding(c) > 0 {
+                self.demand.insert(c, 0);
             }
         }
     }
 
     fn serve_all(&mut self, out: &mut Vec<Command>) {
-        let clients: Vec<ClientId> = self.live.iter().copied().collect();
+        let clients: Vec<ClientId> = self
+            .demand
+            .iter()
+            .filter(|&(_, &n)| n > 0)
+            .map(|(&c, _)| c)
+            .collect();
         for c in clients {
             self.serve(c, out);
         }
+        self.idle_pass(out);
     }
 }
 

@@ -25,7 +25,11 @@ pub fn bar_pieces(frames: u32, width: u32, bars: &[BarSpan]) -> Vec<Piece> {
                 kind: PieceKind::Bars {
                     first: b,
                     spans: vec![*span],
-                    line_above: if b == 0 { LineAbove::Compute } else { LineAbove::Relay },
+                    line_above: if b == 0 {
+                        LineAbove::Compute
+                    } else {
+                        LineAbove::Relay
+                    },
                     publish_below: b + 1 < n,
                 },
             });
@@ -44,7 +48,10 @@ pub struct ScanbarPool {
 impl ScanbarPool {
     /// A pool over `bars` bars per frame (pieces made by [`bar_pieces`]).
     pub fn new(bars: u32) -> ScanbarPool {
-        ScanbarPool { bars, last: BTreeMap::new() }
+        ScanbarPool {
+            bars,
+            last: BTreeMap::new(),
+        }
     }
 
     fn id(&self, frame: u32, bar: u32) -> PieceId {
@@ -71,7 +78,11 @@ impl ScanbarPool {
             let len = b - s;
             let held_above =
                 s > 0 && matches!(ledger.state(self.id(frame, s - 1)), PieceState::Assigned(_));
-            let (share, at) = if held_above { (len - len / 2, s + len / 2) } else { (len, s) };
+            let (share, at) = if held_above {
+                (len - len / 2, s + len / 2)
+            } else {
+                (len, s)
+            };
             if best.is_none_or(|(bs, _)| share > bs) {
                 best = Some((share, at));
             }
@@ -84,7 +95,10 @@ impl Pool for ScanbarPool {
     fn pick(&mut self, ledger: &Ledger, client: ClientId) -> Option<PieceId> {
         let frame = ledger.current_frame()?;
         let next = self.last.get(&client).and_then(|&last| {
-            let (f, b) = ((last.0 / self.bars as u64) as u32, (last.0 % self.bars as u64) as u32);
+            let (f, b) = (
+                (last.0 / self.bars as u64) as u32,
+                (last.0 % self.bars as u64) as u32,
+            );
             let id = self.id(f, b + 1);
             (b + 1 < self.bars && ledger.state(id) == PieceState::Pooled).then_some(id)
         });
@@ -135,9 +149,25 @@ mod tests {
         }
         assert_eq!(bars_of(&out), vec![0, 8, 4, 12]);
         out.clear();
-        p.handle(Event::Finished { client: cs[2], piece: PieceId(4) }, &mut out);
-        p.handle(Event::Want { client: cs[2], n: 1 }, &mut out);
-        assert_eq!(bars_of(&out), vec![5], "the bar below the one just finished");
+        p.handle(
+            Event::Finished {
+                client: cs[2],
+                piece: PieceId(4),
+            },
+            &mut out,
+        );
+        p.handle(
+            Event::Want {
+                client: cs[2],
+                n: 1,
+            },
+            &mut out,
+        );
+        assert_eq!(
+            bars_of(&out),
+            vec![5],
+            "the bar below the one just finished"
+        );
     }
 
     #[test]
@@ -147,7 +177,13 @@ mod tests {
         let (a, b) = (ClientId(0), ClientId(1));
         p.handle(Event::Joined(a), &mut out);
         p.handle(Event::Want { client: a, n: 1 }, &mut out);
-        p.handle(Event::Finished { client: a, piece: PieceId(0) }, &mut out);
+        p.handle(
+            Event::Finished {
+                client: a,
+                piece: PieceId(0),
+            },
+            &mut out,
+        );
         p.handle(Event::Lost(a), &mut out);
         p.handle(Event::Joined(b), &mut out);
         out.clear();

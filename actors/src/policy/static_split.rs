@@ -108,8 +108,15 @@ impl StaticPool {
         &self.groups
     }
 
-    fn take_group(&mut self, ledger: &mut Ledger, client: ClientId, out: &mut Vec<Command>) -> bool {
-        let Some(g) = self.groups.get(self.next_group).cloned() else { return false };
+    fn take_group(
+        &mut self,
+        ledger: &mut Ledger,
+        client: ClientId,
+        out: &mut Vec<Command>,
+    ) -> bool {
+        let Some(g) = self.groups.get(self.next_group).cloned() else {
+            return false;
+        };
         self.next_group += 1;
         for id in g {
             assign(ledger, out, client, id);
@@ -118,7 +125,11 @@ impl StaticPool {
     }
 
     fn left(&self, ledger: &Ledger, c: ClientId) -> f64 {
-        ledger.held(c).iter().map(|id| self.cost[id.0 as usize]).sum()
+        ledger
+            .held(c)
+            .iter()
+            .map(|id| self.cost[id.0 as usize])
+            .sum()
     }
 }
 
@@ -135,29 +146,36 @@ impl Pool for StaticPool {
         self.take_group(ledger, client, out);
     }
 
-    fn idle(&mut self, ledger: &mut Ledger, client: ClientId, out: &mut Vec<Command>) {
-        if self.take_group(ledger, client, out) || !self.balance {
+    fn idle(&mut self, ledger: &mut Ledger, idle: &[ClientId], out: &mut Vec<Command>) {
+        let mut thieves = Vec::new();
+        for &c in idle {
+            if self.pending.values().any(|&t| t == c) || self.take_group(ledger, c, out) {
+                continue;
+            }
+            thieves.push(c);
+        }
+        if !self.balance || thieves.is_empty() {
             return;
         }
-        if self.pending.values().any(|&t| t == client) {
-            return;
+        let mut victims: Vec<(f64, ClientId)> = ledger
+            .holders()
+            .filter(|&(v, held)| {
+                held.len() > 1 && !self.pending.contains_key(&v) && !self.spared.contains(&v)
+            })
+            .map(|(v, _)| (self.left(ledger, v), v))
+            .collect();
+        victims.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        for (thief, (_, victim)) in thieves.into_iter().zip(victims) {
+            let mut held: Vec<PieceId> = ledger.held(victim).to_vec();
+            held.sort();
+            let half = held.len() / 2;
+            let tail = held.split_off(held.len() - half);
+            self.pending.insert(victim, thief);
+            out.push(Command::Revoke {
+                client: victim,
+                pieces: tail,
+            });
         }
-        let victim = ledger
-            .pieces()
-            .iter()
-            .filter_map(|p| ledger.owner(p.id))
-            .collect::<BTreeSet<_>>()
-            .into_iter()
-            .filter(|v| *v != client && !self.pending.contains_key(v) && !self.spared.contains(v))
-            .filter(|&v| ledger.outstanding(v) > 1)
-            .max_by(|&a, &b| self.left(ledger, a).total_cmp(&self.left(ledger, b)).then(b.cmp(&a)));
-        let Some(victim) = victim else { return };
-        let mut held: Vec<PieceId> = ledger.held(victim).to_vec();
-        held.sort();
-        let half = held.len() / 2;
-        let tail = held.split_off(held.len() - half);
-        self.pending.insert(victim, client);
-        out.push(Command::Revoke { client: victim, pieces: tail });
     }
 
     fn finished(&mut self, _ledger: &Ledger, client: ClientId, _piece: PieceId) {
@@ -171,7 +189,9 @@ impl Pool for StaticPool {
         pieces: Vec<PieceId>,
         out: &mut Vec<Command>,
     ) -> Vec<PieceId> {
-        let Some(thief) = self.pending.remove(&client) else { return pieces };
+        let Some(thief) = self.pending.remove(&client) else {
+            return pieces;
+        };
         if pieces.is_empty() {
             self.spared.insert(client);
             return pieces;

@@ -41,7 +41,12 @@ pub fn window_pieces(frames: u32, width: u32, height: u32, windows: u32) -> Vec<
     for frame in 0..frames {
         for r in &rects {
             let id = PieceId(out.len() as u64);
-            out.push(Piece { id, frame, rect: *r, kind: PieceKind::Window });
+            out.push(Piece {
+                id,
+                frame,
+                rect: *r,
+                kind: PieceKind::Window,
+            });
         }
     }
     out
@@ -55,8 +60,12 @@ impl WindowPool {
         let frames = frame_of.iter().copied().max().map_or(0, |f| f + 1);
         let mut queue = VecDeque::with_capacity(frame_of.len());
         for f in 0..frames {
-            let mut ids: Vec<PieceId> =
-                ledger.pieces().iter().filter(|p| p.frame == f).map(|p| p.id).collect();
+            let mut ids: Vec<PieceId> = ledger
+                .pieces()
+                .iter()
+                .filter(|p| p.frame == f)
+                .map(|p| p.id)
+                .collect();
             match order {
                 WindowOrder::Forward => {}
                 WindowOrder::Backward => ids.reverse(),
@@ -67,7 +76,11 @@ impl WindowPool {
             }
             queue.extend(ids);
         }
-        WindowPool { queue, frame_of, barrier }
+        WindowPool {
+            queue,
+            frame_of,
+            barrier,
+        }
     }
 }
 
@@ -172,6 +185,9 @@ mod tests {
         out.clear();
         p.handle(Event::Want { client: b, n: 3 }, &mut out);
         assert_eq!(assigned(&out), vec![0, 1, 2]);
-        assert!(!p.ledger.finish(PieceId(0), a), "a's late result is refused");
+        assert!(
+            !p.ledger.finish(PieceId(0), a),
+            "a's late result is refused"
+        );
     }
 }

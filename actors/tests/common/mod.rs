@@ -9,12 +9,12 @@ use std::sync::Arc;
 
 use crossbeam_channel::{Receiver, Sender};
 use parking_lot::Mutex;
-use rand::{Rng, SeedableRng};
 use radfarm_actors::layout::BarSpan;
 use radfarm_actors::{
-    Blob, CostMeasure, LineAbove, Piece, PieceCounters, PieceError, PieceIo, PieceKind, PieceOutput,
-    PieceRenderer, PixelBlock, SharedLine, Speculation,
+    Blob, CostMeasure, LineAbove, Piece, PieceCounters, PieceError, PieceIo, PieceKind,
+    PieceOutput, PieceRenderer, PixelBlock, SharedLine, Speculation,
 };
+use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 /// The value every sequential render gives pixel (x, y) of `frame`.
@@ -66,9 +66,15 @@ pub struct Synth {
 /// A random per-pixel cost map (spin iterations), constant per 4x4 block.
 pub fn random_costs(width: u32, height: u32, seed: u64, max: u32) -> Arc<Vec<u32>> {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let blocks: Vec<u32> = (0..(width / 4 + 1) * (height / 4 + 1)).map(|_| rng.random_range(0..max)).collect();
+    let blocks: Vec<u32> = (0..(width / 4 + 1) * (height / 4 + 1))
+        .map(|_| rng.random_range(0..max))
+        .collect();
     let bw = width / 4 + 1;
-    Arc::new((0..width * height).map(|i| blocks[((i / width / 4) * bw + (i % width) / 4) as usize]).collect())
+    Arc::new(
+        (0..width * height)
+            .map(|i| blocks[((i / width / 4) * bw + (i % width) / 4) as usize])
+            .collect(),
+    )
 }
 
 /// `n` renderers sharing one tally.
@@ -122,8 +128,14 @@ impl Synth {
 
     fn check_line(&self, piece: &Piece, line: &SharedLine) -> Result<(), PieceError> {
         let want = line_data(piece.frame, piece.boundary_above().unwrap_or(0));
-        if line.data != want || Some(line.boundary) != piece.boundary_above() || line.frame != piece.frame {
-            return Err(PieceError::BadData { piece: piece.id.0, reason: format!("wrong line {line:?}") });
+        if line.data != want
+            || Some(line.boundary) != piece.boundary_above()
+            || line.frame != piece.frame
+        {
+            return Err(PieceError::BadData {
+                piece: piece.id.0,
+                reason: format!("wrong line {line:?}"),
+            });
         }
         Ok(())
     }
@@ -142,38 +154,72 @@ impl PieceRenderer for Synth {
             if h.nth == call {
                 let _ = h.started.send(piece.id.0);
                 let _ = h.release.recv();
-                return Err(PieceError::Render { piece: piece.id.0, reason: "released".into() });
+                return Err(PieceError::Render {
+                    piece: piece.id.0,
+                    reason: "released".into(),
+                });
             }
         }
         if self.fail_once.lock().remove(&piece.id.0) || self.fail_always.contains(&piece.id.0) {
-            return Err(PieceError::Render { piece: piece.id.0, reason: "synthetic failure".into() });
+            return Err(PieceError::Render {
+                piece: piece.id.0,
+                reason: "synthetic failure".into(),
+            });
         }
         if let Some(b) = piece.boundary_below() {
-            *self.tally.published.lock().entry((piece.frame, b)).or_default() += 1;
-            io.publish_line(SharedLine { frame: piece.frame, boundary: b, data: line_data(piece.frame, b) });
+            *self
+                .tally
+                .published
+                .lock()
+                .entry((piece.frame, b))
+                .or_default() += 1;
+            io.publish_line(SharedLine {
+                frame: piece.frame,
+                boundary: b,
+                data: line_data(piece.frame, b),
+            });
         }
         let records: Vec<Amb> = (0..self.records_per_piece)
             .map(|_| {
                 let mut c = self.counter.lock();
                 *c += 1;
-                Amb { origin: self.idx, n: *c }
+                Amb {
+                    origin: self.idx,
+                    n: *c,
+                }
             })
             .collect();
         self.tally.made.lock().extend(records.iter().cloned());
         io.publish_ambient(records);
         let mut speculated = None;
-        if let PieceKind::Bars { line_above: LineAbove::Relay, first, .. } = &piece.kind {
+        if let PieceKind::Bars {
+            line_above: LineAbove::Relay,
+            first,
+            ..
+        } = &piece.kind
+        {
             match io.line_above() {
                 Some(line) => self.check_line(piece, &line)?,
                 None => {
                     *self.tally.speculated.lock() += 1;
-                    speculated = Some(Speculation { boundary: *first, memo: Blob(vec![7]) });
+                    speculated = Some(Speculation {
+                        boundary: *first,
+                        memo: Blob(vec![7]),
+                    });
                 }
             }
         }
         let pixels = self.pixels(piece, speculated.is_some());
-        let counters = PieceCounters { rays: piece.rect.area(), primary_rays: piece.rect.area(), reconciled_pixels: 0 };
-        Ok(PieceOutput { pixels, counters, speculated })
+        let counters = PieceCounters {
+            rays: piece.rect.area(),
+            primary_rays: piece.rect.area(),
+            reconciled_pixels: 0,
+        };
+        Ok(PieceOutput {
+            pixels,
+            counters,
+            speculated,
+        })
     }
 
     fn reconcile(
@@ -184,15 +230,32 @@ impl PieceRenderer for Synth {
         _io: &mut dyn PieceIo<Amb>,
     ) -> Result<PieceOutput, PieceError> {
         self.check_line(piece, line)?;
-        assert_eq!(output.speculated.as_ref().map(|s| s.memo.clone()), Some(Blob(vec![7])));
+        assert_eq!(
+            output.speculated.as_ref().map(|s| s.memo.clone()),
+            Some(Blob(vec![7]))
+        );
         let mut counters = output.counters;
         counters.reconciled_pixels += piece.rect.width() as u64;
-        Ok(PieceOutput { pixels: self.pixels(piece, false), counters, speculated: None })
+        Ok(PieceOutput {
+            pixels: self.pixels(piece, false),
+            counters,
+            speculated: None,
+        })
     }
 
-    fn estimate_cost(&self, _frame: u32, bars: &[BarSpan], _rays: u32, _by: CostMeasure) -> Vec<f64> {
+    fn estimate_cost(
+        &self,
+        _frame: u32,
+        bars: &[BarSpan],
+        _rays: u32,
+        _by: CostMeasure,
+    ) -> Vec<f64> {
         bars.iter()
-            .map(|b| (b.y0 * self.width..b.y1 * self.width).map(|i| self.cost[i as usize] as f64 + 1.0).sum())
+            .map(|b| {
+                (b.y0 * self.width..b.y1 * self.width)
+                    .map(|i| self.cost[i as usize] as f64 + 1.0)
+                    .sum()
+            })
             .collect()
     }
 

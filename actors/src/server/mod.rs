@@ -18,10 +18,12 @@ use tokio::time::Instant;
 
 use crate::assembly::{Assembly, FrameImage};
 use crate::job::{Job, JobError};
-use crate::messages::{AmbientBatch, ClientId, Hello, ToClient, ToRelay, ToServer, PROTOCOL_VERSION};
+use crate::messages::{AmbientBatch, ClientId, Hello, ToClient, ToRelay, ToServer};
 use crate::policy::{Command, Event, Policy};
-use crate::relay::{Relay, RelayJoin};
-use crate::stats::{ClientStats, JobStats};
+use crate::relay::Relay;
+use crate::stats::JobStats;
+
+mod inbox;
 
 impl Message for ToServer {
     type Result = ();
@@ -59,7 +61,11 @@ pub struct ServerConfig {
 
 impl Default for ServerConfig {
     fn default() -> Self {
-        ServerConfig { heartbeat_timeout: Duration::from_secs(10), tick: Duration::from_secs(1), start_after: 1 }
+        ServerConfig {
+            heartbeat_timeout: Duration::from_secs(10),
+            tick: Duration::from_secs(1),
+            start_after: 1,
+        }
     }
 }
 
@@ -140,11 +146,19 @@ impl Server {
             began: None,
             reply: Some(tx),
         };
-        Ok(ServerHandle { server: server.start(), relay, done: rx })
+        Ok(ServerHandle {
+            server: server.start(),
+            relay,
+            done: rx,
+        })
     }
 
     fn live(&self) -> BTreeSet<ClientId> {
-        self.members.iter().filter(|(_, m)| !m.lost).map(|(&c, _)| c).collect()
+        self.members
+            .iter()
+            .filter(|(_, m)| !m.lost)
+            .map(|(&c, _)| c)
+            .collect()
     }
 
     fn feed(&mut self, event: Event, ctx: &mut Context<Self>) {
@@ -154,7 +168,11 @@ impl Server {
                     for p in &pieces {
                         self.assignments.push((client.0, p.id.0));
                         if let Some(boundary) = p.boundary_above() {
-                            self.relay.do_send(ToRelay::Route { frame: p.frame, boundary, to: client });
+                            self.relay.do_send(ToRelay::Route {
+                                frame: p.frame,
+                                boundary,
+                                to: client,
+                            });
                         }
                     }
                     if let Some(m) = self.members.get(&client) {
@@ -201,14 +219,18 @@ impl Server {
     }
 
     fn finish(&mut self, ctx: &mut Context<Self>) {
-        let Some(reply) = self.reply.take() else { return };
+        let Some(reply) = self.reply.take() else {
+            return;
+        };
         let frames = self.assembly.take().map(|a| a.finish());
         self.stats.wall_secs = self.began.map_or(0.0, |t| t.elapsed().as_secs_f64());
         self.stats.clients.sort_by_key(|c| c.client);
         let out = match frames {
-            Some(Ok(frames)) => {
-                Ok(JobOutput { frames, stats: self.stats.clone(), assignments: self.assignments.clone() })
-            }
+            Some(Ok(frames)) => Ok(JobOutput {
+                frames,
+                stats: self.stats.clone(),
+                assignments: self.assignments.clone(),
+            }),
             Some(Err(e)) => Err(JobError::Assembly(e)),
             None => Err(JobError::Aborted("frames already taken".into())),
         };
@@ -252,10 +274,15 @@ impl Server {
         for c in silent {
             self.lose(c, ctx);
         }
+        if self.started && self.phase == Phase::Running {
+            self.feed(Event::Tick, ctx);
+        }
     }
 
     fn lose(&mut self, c: ClientId, ctx: &mut Context<Self>) {
-        let Some(m) = self.members.get_mut(&c) else { return };
+        let Some(m) = self.members.get_mut(&c) else {
+            return;
+        };
         m.lost = true;
         tracing::warn!("client {} ({}) lost", c.0, m.hello.name);
         self.stats.lost_clients += 1;
@@ -285,122 +312,5 @@ impl Actor for Server {
 
     fn started(&mut self, ctx: &mut Context<Self>) {
         ctx.run_interval(self.cfg.tick, |s, ctx| s.check_liveness(ctx));
-    }
-}
-
-impl Handler<Admit> for Server {
-    type Result = Result<ClientId, JobError>;
-
-    fn handle(&mut self, msg: Admit, ctx: &mut Context<Self>) -> Self::Result {
-        if msg.hello.version != PROTOCOL_VERSION {
-            let (name, got) = (msg.hello.name, msg.hello.version);
-            return Err(JobError::Protocol { name, got, want: PROTOCOL_VERSION });
-        }
-        let id = ClientId(self.members.len() as u32);
-        msg.to.do_send(ToClient::Welcome { client: id });
-        for b in &self.ambient_log {
-            msg.to.do_send(ToClient::Ambient(b.clone()));
-        }
-        self.relay.do_send(RelayJoin { client: id, to: msg.to.clone() });
-        let member = Member { to: msg.to, hello: msg.hello, slots: msg.slots, last_seen: Instant::now(), lost: false };
-        self.members.insert(id, member);
-        self.began.get_or_insert_with(Instant::now);
-        if self.started {
-            self.feed(Event::Joined(id), ctx);
-            self.feed(Event::Want { client: id, n: msg.slots }, ctx);
-        } else if self.members.len() as u32 >= self.cfg.start_after {
-            self.started = true;
-            let all: Vec<(ClientId, u32)> = self.members.iter().map(|(&c, m)| (c, m.slots)).collect();
-            for &(c, _) in &all {
-                self.feed(Event::Joined(c), ctx);
-            }
-            for (c, n) in all {
-                self.feed(Event::Want { client: c, n }, ctx);
-            }
-        }
-        Ok(id)
-    }
-}
-
-impl Handler<ToServer> for Server {
-    type Result = ();
-
-    fn handle(&mut self, msg: ToServer, ctx: &mut Context<Self>) {
-        let from = match &msg {
-            ToServer::Want { client, .. }
-            | ToServer::Done { client, .. }
-            | ToServer::Failed { client, .. }
-            | ToServer::Released { client, .. }
-            | ToServer::Heartbeat { client }
-            | ToServer::Drained { client, .. }
-            | ToServer::Bye { client, .. } => *client,
-            ToServer::Ambient(b) => b.origin,
-        };
-        let Some(m) = self.members.get_mut(&from) else { return };
-        if m.lost {
-            if matches!(msg, ToServer::Done { .. }) {
-                self.stats.late_results += 1;
-            }
-            return;
-        }
-        m.last_seen = Instant::now();
-        self.on_message(from, msg, ctx);
-    }
-}
-
-impl Server {
-    fn on_message(&mut self, from: ClientId, msg: ToServer, ctx: &mut Context<Self>) {
-        match msg {
-            ToServer::Want { client, n } => self.feed(Event::Want { client, n }, ctx),
-            ToServer::Done { client, piece, pixels, .. } => {
-                let ledger = self.policy.ledger();
-                if ledger.owner(piece) != Some(client) || ledger.piece(piece).rect != pixels.rect {
-                    self.stats.late_results += 1;
-                    return;
-                }
-                let frame = ledger.piece(piece).frame;
-                if let Some(Err(e)) = self.assembly.as_mut().map(|a| a.write(frame, &pixels)) {
-                    return self.fail(JobError::Assembly(e), ctx);
-                }
-                self.feed(Event::Finished { client, piece }, ctx);
-            }
-            ToServer::Failed { client, piece, error } => {
-                tracing::warn!("client {}: piece {} failed: {error}", client.0, piece.0);
-                if self.policy.ledger().owner(piece) == Some(client) {
-                    self.stats.reassigned += 1;
-                }
-                self.feed(Event::Failed { client, piece }, ctx);
-            }
-            ToServer::Released { client, pieces } => {
-                self.stats.bars_moved += pieces.len() as u64;
-                self.feed(Event::Released { client, pieces }, ctx);
-            }
-            ToServer::Ambient(batch) => {
-                self.stats.ambient_batches += 1;
-                for (c, m) in &self.members {
-                    if *c != from && !m.lost {
-                        m.to.do_send(ToClient::Ambient(batch.clone()));
-                    }
-                }
-                self.ambient_log.push(batch);
-            }
-            ToServer::Heartbeat { .. } => {}
-            ToServer::Drained { client, .. } => {
-                if let Phase::Draining(w) = &mut self.phase {
-                    w.remove(&client);
-                }
-                self.advance(ctx);
-            }
-            ToServer::Bye { client, stats } => {
-                if let Some(m) = self.members.get_mut(&client) {
-                    m.lost = true; // it has left: no more heartbeats to expect
-                }
-                self.stats.clients.push(ClientStats { client: client.0, ..stats });
-                if let Phase::Closing(w) = &mut self.phase {
-                    w.remove(&client);
-                }
-                self.advance(ctx);
-            }
-        }
     }
 }
