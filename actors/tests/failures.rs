@@ -65,7 +65,8 @@ async fn dies_mid_piece(strategy: StrategyConfig) -> JobOutput {
     let (release_tx, release_rx) = hang_channel();
     let (started_tx, mut started_rx) = tokio::sync::mpsc::unbounded_channel();
     rs[1].hang = Some(Hang {
-        nth: 1,
+        nth: 0,
+        piece: None,
         started: started_tx,
         release: release_rx,
     });

@@ -157,15 +157,16 @@ impl Pool for StaticPool {
         if !self.balance || thieves.is_empty() {
             return;
         }
-        let mut victims: Vec<(f64, ClientId)> = ledger
+        let mut victims: Vec<(f64, usize, ClientId)> = ledger
             .holders()
             .filter(|&(v, held)| {
                 held.len() > 1 && !self.pending.contains_key(&v) && !self.spared.contains(&v)
             })
-            .map(|(v, _)| (self.left(ledger, v), v))
+            .map(|(v, held)| (self.left(ledger, v), held.len(), v))
             .collect();
-        victims.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        for (thief, (_, victim)) in thieves.into_iter().zip(victims) {
+        // Most estimated work left first, then most bars, then lowest id.
+        victims.sort_by(|a, b| b.0.total_cmp(&a.0).then(b.1.cmp(&a.1)).then(a.2.cmp(&b.2)));
+        for (thief, (_, _, victim)) in thieves.into_iter().zip(victims) {
             let mut held: Vec<PieceId> = ledger.held(victim).to_vec();
             held.sort();
             let half = held.len() / 2;

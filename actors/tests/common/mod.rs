@@ -42,10 +42,11 @@ pub struct Tally {
     pub speculated: Mutex<u64>,
 }
 
-/// Hang on the renderer's `nth` render call (0-based): tell `started` the
-/// piece id, then wait on `release`.
+/// Hang on the renderer's `nth` render call (0-based), or on piece `piece`
+/// if given: tell `started` the piece id, wait on `release`, then go on.
 pub struct Hang {
     pub nth: u64,
+    pub piece: Option<u64>,
     pub started: tokio::sync::mpsc::UnboundedSender<u64>,
     pub release: Receiver<()>,
 }
@@ -59,6 +60,8 @@ pub struct Synth {
     pub fail_once: Mutex<HashSet<u64>>,
     pub fail_always: HashSet<u64>,
     pub hang: Option<Hang>,
+    /// Told the id of every piece rendered.
+    pub on_render: Option<tokio::sync::mpsc::UnboundedSender<u64>>,
     counter: Mutex<u64>,
     calls: Mutex<u64>,
 }
@@ -89,6 +92,7 @@ pub fn renderers(n: u32, width: u32, cost: &Arc<Vec<u32>>, tally: &Arc<Tally>) -
             fail_once: Mutex::new(HashSet::new()),
             fail_always: HashSet::new(),
             hang: None,
+            on_render: None,
             counter: Mutex::new(0),
             calls: Mutex::new(0),
         })
@@ -151,13 +155,9 @@ impl PieceRenderer for Synth {
             *c - 1
         };
         if let Some(h) = &self.hang {
-            if h.nth == call {
+            if h.piece.map_or(h.nth == call, |p| p == piece.id.0) {
                 let _ = h.started.send(piece.id.0);
                 let _ = h.release.recv();
-                return Err(PieceError::Render {
-                    piece: piece.id.0,
-                    reason: "released".into(),
-                });
             }
         }
         if self.fail_once.lock().remove(&piece.id.0) || self.fail_always.contains(&piece.id.0) {
@@ -210,6 +210,9 @@ impl PieceRenderer for Synth {
             }
         }
         let pixels = self.pixels(piece, speculated.is_some());
+        if let Some(tx) = &self.on_render {
+            let _ = tx.send(piece.id.0);
+        }
         let counters = PieceCounters {
             rays: piece.rect.area(),
             primary_rays: piece.rect.area(),
