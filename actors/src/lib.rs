@@ -5,6 +5,12 @@
 //! The design follows Villatoro, Nebro & Fernández, "Distributed
 //! implementation of Radiance using PVM": the strategies are pure policies
 //! ([`policy`]) run either by the actors or by the simulator ([`sim`]).
+//!
+//! Layout: [`messages`] holds every wire message (plain serde data, no actor
+//! addresses); [`renderer`] the [`PieceRenderer`] trait the radfarm crate
+//! implements; [`server`], [`client`], [`ambient`] and [`relay`] the actors;
+//! [`local`] starts a server and K clients in one process. Pieces render on
+//! tokio's blocking pool ([`worker`]), never on an actix arbiter thread.
 
 pub mod ambient;
 pub mod assembly;
