@@ -280,3 +280,35 @@ fn a_storm_of_events_finishes_every_piece_once() {
         assert_eq!(finished.len(), p.ledger().pieces().len());
     }
 }
+
+#[test]
+fn only_failures_count_towards_giving_up() {
+    let mut p = policy_for(0, 1, 1);
+    let mut c = 0;
+    let next_holder = |p: &mut Policy, c: &mut u32| {
+        let id = ClientId(*c);
+        *c += 1;
+        p.handle(Event::Joined(id));
+        let out = p.handle(Event::Want { client: id, n: 1 });
+        assert_eq!(assigned(&out, id).len(), 1, "{out:?}");
+        (id, PieceId(assigned(&out, id)[0]))
+    };
+    let (first, piece) = next_holder(&mut p, &mut c);
+    p.handle(Event::Lost(first));
+    for _ in 0..5 {
+        let (holder, again) = next_holder(&mut p, &mut c);
+        assert_eq!(again, piece, "lost work comes back first");
+        p.handle(Event::Lost(holder));
+    }
+    for n in 1..=4 {
+        let (holder, again) = next_holder(&mut p, &mut c);
+        assert_eq!(again, piece);
+        let out = p.handle(Event::Failed {
+            client: holder,
+            piece,
+        });
+        let aborted = out.iter().any(|c| matches!(c, Command::Abort(_)));
+        assert_eq!(aborted, n == 4, "failure {n}");
+        p.handle(Event::Lost(holder));
+    }
+}

@@ -23,7 +23,7 @@ pub enum PieceState {
 pub struct Ledger {
     pieces: Vec<Piece>,
     state: Vec<PieceState>,
-    attempts: Vec<u32>,
+    failures: Vec<u32>,
     held: BTreeMap<ClientId, Vec<PieceId>>,
     left_in_frame: Vec<u64>,
     done: usize,
@@ -43,7 +43,7 @@ impl Ledger {
         Ledger {
             pieces,
             state: vec![PieceState::Pooled; n],
-            attempts: vec![0; n],
+            failures: vec![0; n],
             held: BTreeMap::new(),
             left_in_frame,
             done: 0,
@@ -96,7 +96,6 @@ impl Ledger {
         let s = &mut self.state[id.0 as usize];
         assert_eq!(*s, PieceState::Pooled, "piece {id:?} assigned while {s:?}");
         *s = PieceState::Assigned(client);
-        self.attempts[id.0 as usize] += 1;
         self.held.entry(client).or_default().push(id);
     }
 
@@ -119,15 +118,18 @@ impl Ledger {
         true
     }
 
-    /// Returns a piece `client` holds to the pool (failed or released);
-    /// `false` if it does not hold it. Gives the attempts made so far.
-    pub fn unassign(&mut self, id: PieceId, client: ClientId) -> Option<u32> {
+    /// Returns a piece `client` holds to the pool (released, or failed if
+    /// `failed`); `None` if it does not hold it, else the piece's failures
+    /// so far. Pieces of lost clients do not count as failures.
+    pub fn unassign(&mut self, id: PieceId, client: ClientId, failed: bool) -> Option<u32> {
         if self.owner(id) != Some(client) {
             return None;
         }
         self.unhold(id, client);
         self.state[id.0 as usize] = PieceState::Pooled;
-        Some(self.attempts[id.0 as usize])
+        let f = &mut self.failures[id.0 as usize];
+        *f += u32::from(failed);
+        Some(*f)
     }
 
     /// Puts every piece of a lost client back in the pool and returns them.

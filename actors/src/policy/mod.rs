@@ -100,7 +100,7 @@ pub trait Pool {
     fn lost(&mut self, _ledger: &Ledger, _client: ClientId) {}
 }
 
-/// How many times a piece may be handed out before the job gives up.
+/// How many times a piece may fail before the job gives up.
 pub const MAX_ATTEMPTS: u32 = 4;
 
 /// The shared driver of every strategy.
@@ -152,7 +152,7 @@ impl<P: Pool> Core<P> {
                 }
             }
             Event::Failed { client, piece } => {
-                if let Some(tries) = self.ledger.unassign(piece, client) {
+                if let Some(tries) = self.ledger.unassign(piece, client, true) {
                     if tries >= MAX_ATTEMPTS {
                         self.aborted = true;
                         out.push(Command::Abort(format!(
@@ -168,7 +168,7 @@ impl<P: Pool> Core<P> {
             Event::Released { client, pieces } => {
                 let ids: Vec<PieceId> = pieces
                     .into_iter()
-                    .filter(|&p| self.ledger.unassign(p, client).is_some())
+                    .filter(|&p| self.ledger.unassign(p, client, false).is_some())
                     .collect();
                 let back = self.pool.released(&mut self.ledger, client, ids, out);
                 self.pool.requeue(&self.ledger, &back);
