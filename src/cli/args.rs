@@ -271,6 +271,15 @@ pub struct RenderArgs {
     /// Never draw a progress bar, even on a terminal.
     #[arg(long)]
     pub no_progress: bool,
+
+    /// A view sequence (one view a line, rpict view options, as rpict -S and
+    /// ranimate read them), each line applied to the view given by the -v
+    /// options; `-o` is then a pattern such as `frame%03d.hdr`.
+    #[arg(long, value_name = "FILE")]
+    pub views: Option<std::path::PathBuf>,
+
+    #[command(flatten)]
+    pub farm: super::distributed::FarmArgs,
 }
 
 #[cfg(test)]

@@ -1,8 +1,10 @@
 //! The `render` command line (Radiance's rpict, with rad's habit of taking
 //! scene files directly): options in rpict's spelling, output by extension.
 
-mod args;
+pub mod args;
 pub mod compare;
+pub mod distributed;
+mod output;
 mod run;
 mod stats;
 

@@ -2,17 +2,21 @@
 //! with rpict's sampling, write the picture and the statistics.
 
 use super::args::RenderArgs;
+use super::distributed::render_farm;
+use super::output;
 use super::stats::{RenderStats, Reporter};
 use crate::color::Color;
 use crate::image;
+use crate::image::Image;
 use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
-use crate::render::{render_frame, FrameRays, FrameResult, Renderer};
+use crate::raytrace::RayCounts;
+use crate::render::{render_frame, FrameRays, Renderer};
 use crate::scene::{self, LoadOptions};
 use crate::view::View;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::Path;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Everything that can stop a render, each with its own message.
@@ -109,6 +113,38 @@ fn progress_bar(args: &RenderArgs, bars: u64) -> ProgressBar {
     pb
 }
 
+/// The frames' views: the one view, or one per line of `--views`, each
+/// line applied on top of the view the -v options give.
+fn frame_views(args: &RenderArgs, base: &View) -> Result<Vec<View>, RenderError> {
+    let Some(path) = &args.views else {
+        return Ok(vec![base.clone()]);
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        RenderError::Usage(format!(
+            "cannot read view sequence \"{}\": {e}",
+            path.display()
+        ))
+    })?;
+    let mut views = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if line.trim().is_empty() || line.trim_start().starts_with('#') {
+            continue;
+        }
+        let mut v = base.clone();
+        v.apply_words(line)
+            .and_then(|_| v.setup())
+            .map_err(|e| RenderError::Usage(format!("{}:{}: {e}", path.display(), n + 1)))?;
+        views.push(v);
+    }
+    if views.is_empty() {
+        return Err(RenderError::Usage(format!(
+            "view sequence \"{}\" has no views",
+            path.display()
+        )));
+    }
+    Ok(views)
+}
+
 /// Runs one render as the arguments say.
 pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError> {
     let start = Instant::now();
@@ -118,6 +154,8 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         .map(image::parse_exposure)
         .transpose()?;
     let view = build_view(view_args)?;
+    let views = frame_views(args, &view)?;
+    let outputs = output::frame_paths(args.output.as_deref(), views.len())?;
     let loaded = scene::load_files(
         &args.scenes,
         &LoadOptions {
@@ -127,7 +165,7 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
     for w in &loaded.warnings {
         eprintln!("render: warning: {w}");
     }
-    let renderer = Renderer::new(loaded.scene, render_options(args)?)?;
+    let renderer = Arc::new(Renderer::new(loaded.scene, render_options(args)?)?);
     let (width, height) = view.fit_resolution(args.xres, args.yres, args.pixel_aspect);
     if width == 0 || height == 0 {
         return Err(RenderError::Usage(format!(
@@ -140,49 +178,38 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         ps: args.ps,
         pt: args.pt,
     };
-    let rays = FrameRays {
-        renderer: &renderer,
-        view: &view,
-        width,
-        height,
-        jitter: args.pj,
-        frame: 0,
-    };
 
-    let pb = progress_bar(args, pict::scanbars(&params).len() as u64);
-    let mut reporter = Reporter::new(args.report_interval);
-    let FrameResult {
-        image: img,
-        counts,
-        nonfinite,
-    } = render_frame(&rays, &params, |done, bars, c| {
-        pb.set_position(done as u64);
-        reporter.maybe_report(c, done as f64 / bars as f64);
-    });
-    pb.finish_and_clear();
-    reporter.finish(&counts);
+    let mut farm_stats = None;
+    let (images, counts, nonfinite) = if args.farm.strategy.is_some() {
+        let r = render_farm(&args.farm, renderer.clone(), views.clone(), params, args.pj)
+            .map_err(RenderError::Usage)?;
+        farm_stats = Some((r.stats, r.estimate.total()));
+        (r.frames, r.counts, 0)
+    } else {
+        sequential(args, &renderer, &views, params)
+    };
     if nonfinite > 0 {
         eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
     }
-
-    let header = vec![
-        format!("VIEW= {view}"),
-        format!("PIXASPECT={}", args.pixel_aspect),
-    ];
-    match args.output.as_deref() {
-        None => image::write_hdr(&mut std::io::stdout().lock(), &img, &header)?,
-        Some(p) if p == Path::new("-") => {
-            image::write_hdr(&mut std::io::stdout().lock(), &img, &header)?
-        }
-        Some(p) => image::write_by_extension(p, &img, &header, exposure)?,
+    for ((img, v), out) in images.iter().zip(&views).zip(&outputs) {
+        let header = vec![
+            format!("VIEW= {v}"),
+            format!("PIXASPECT={}", args.pixel_aspect),
+        ];
+        output::write_frame(out.as_deref(), img, &header, exposure)?;
     }
     if let Some(path) = &args.stats {
-        let stats = RenderStats::new(
+        let mut stats = RenderStats::new(
             &counts,
             start.elapsed().as_secs_f64(),
             (width, height),
             nonfinite,
         );
+        if let Some((farm, estimate)) = farm_stats {
+            stats.farm = Some(farm);
+            stats.estimate_rays = estimate;
+        }
+        stats.frames = images.len();
         let json = serde_json::to_string_pretty(&stats).expect("stats serialise");
         std::fs::write(path, json + "\n").map_err(|source| RenderError::Stats {
             path: path.display().to_string(),
@@ -190,4 +217,41 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         })?;
     }
     Ok(())
+}
+
+/// Renders every frame on this thread, with a progress bar and -t reports.
+fn sequential(
+    args: &RenderArgs,
+    renderer: &Renderer,
+    views: &[View],
+    params: PictParams,
+) -> (Vec<Image>, RayCounts, u64) {
+    let bars = pict::scanbars(&params).len();
+    let pb = progress_bar(args, (bars * views.len()) as u64);
+    let mut reporter = Reporter::new(args.report_interval);
+    let (mut images, mut counts, mut nonfinite) = (Vec::new(), RayCounts::default(), 0);
+    for (frame, view) in views.iter().enumerate() {
+        let rays = FrameRays {
+            renderer,
+            view,
+            width: params.width,
+            height: params.height,
+            jitter: args.pj,
+            frame: frame as u32,
+        };
+        let before = counts;
+        let total = (bars * views.len()) as f64;
+        let f = render_frame(&rays, &params, |done, _, c| {
+            let mut sofar = before;
+            sofar.merge(c);
+            pb.set_position((frame * bars + done) as u64);
+            reporter.maybe_report(&sofar, (frame * bars + done) as f64 / total);
+        });
+        counts.merge(&f.counts);
+        nonfinite += f.nonfinite;
+        images.push(f.image);
+    }
+    pb.finish_and_clear();
+    reporter.finish(&counts);
+    (images, counts, nonfinite)
 }

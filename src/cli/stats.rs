@@ -29,6 +29,13 @@ pub struct RenderStats {
     pub height: u32,
     /// Pixels whose value was NaN or infinite, written as 0 (DESIGN.md §2).
     pub nonfinite_pixels: u64,
+    /// Frames rendered.
+    pub frames: usize,
+    /// Rays traced for the `static` strategy's cost estimate (not in `rays`).
+    pub estimate_rays: u64,
+    /// The actor system's statistics, per client, for `--strategy` renders.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub farm: Option<radfarm_actors::JobStats>,
 }
 
 impl RenderStats {
@@ -48,6 +55,9 @@ impl RenderStats {
             width: size.0,
             height: size.1,
             nonfinite_pixels: nonfinite,
+            frames: 1,
+            estimate_rays: 0,
+            farm: None,
         }
     }
 }

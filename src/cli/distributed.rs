@@ -1,0 +1,181 @@
+//! `render --strategy ...`: the render as a job of the actor system
+//! (radfarm-actors): a server and `--clients` local clients in this
+//! process, each client a `FarmRenderer` with its own worker threads.
+
+use crate::farm::{actor_bars, FarmRenderer};
+use crate::image::Image;
+use crate::pict::PictParams;
+use crate::render::Renderer;
+use crate::view::View;
+use radfarm_actors::{
+    renderer::estimate_frames, run_local, ClientConfig, CostMeasure, Job, JobStats, ServerConfig,
+    StrategyConfig, WindowOrder,
+};
+use std::sync::Arc;
+
+/// The partitioning strategy (`--strategy`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Strategy {
+    /// Contiguous groups of scanbars of equal estimated cost, one per client.
+    Static,
+    /// A pool of scanbars; neighbours kept on one client when possible.
+    Scanbar,
+    /// Uniform windows, each rendered as its own small rpict picture.
+    Window,
+    /// The windows of every frame of a view sequence in one pool.
+    Animation,
+}
+
+/// The order windows are served in (`--order`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Order {
+    Backward,
+    Forward,
+    Random,
+}
+
+/// What `--estimate-by` counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EstimateBy {
+    Rays,
+    Intersections,
+}
+
+/// Options of the distributed render.
+#[derive(Debug, clap::Args)]
+pub struct FarmArgs {
+    /// Render through the actor system with this partitioning strategy
+    /// (without it: one sequential render on this thread).
+    #[arg(long, value_enum)]
+    pub strategy: Option<Strategy>,
+    /// Windows per frame for `window` and `animation`.
+    #[arg(long, default_value_t = 256, value_name = "N")]
+    pub windows: u32,
+    /// Order windows are served in.
+    #[arg(long, value_enum, default_value = "backward")]
+    pub order: Order,
+    /// Local clients, each with its own threads (and ambient replica).
+    #[arg(long, default_value_t = 1, value_name = "K")]
+    pub clients: u32,
+    /// Worker threads per client (default: every core shared among the clients).
+    #[arg(long = "client-threads", value_name = "N")]
+    pub client_threads: Option<u32>,
+    /// Random primary rays per scanbar for the `static` cost estimate (5 or 20).
+    #[arg(long, default_value_t = 5, value_name = "N")]
+    pub estimate_rays: u32,
+    /// What the `static` estimate counts.
+    #[arg(long, value_enum, default_value = "rays")]
+    pub estimate_by: EstimateBy,
+    /// `static` load balancing: an idle client takes half the busiest one's bars.
+    #[arg(long, value_enum, default_value = "on", value_name = "on|off")]
+    pub balance: super::args::Switch,
+}
+
+/// Frames rendered by the actor system, and the job's statistics.
+pub struct FarmResult {
+    pub frames: Vec<Image>,
+    pub stats: JobStats,
+    /// Rays of every client for the picture, by kind.
+    pub counts: crate::raytrace::RayCounts,
+    /// Rays traced for the `static` cost estimate.
+    pub estimate: crate::raytrace::RayCounts,
+}
+
+/// Renders one frame per view with the chosen strategy.
+pub fn render_farm(
+    farm: &FarmArgs,
+    renderer: Arc<Renderer>,
+    views: Vec<View>,
+    params: PictParams,
+    jitter: f64,
+) -> Result<FarmResult, String> {
+    let strategy = farm.strategy.ok_or("no --strategy")?;
+    let clients = farm.clients.max(1);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get() as u32);
+    let threads = farm.client_threads.unwrap_or((cores / clients).max(1));
+    let frames = views.len() as u32;
+    let make = || {
+        Arc::new(FarmRenderer::new(
+            renderer.clone(),
+            views.clone(),
+            params,
+            jitter,
+        ))
+    };
+    let renderers: Vec<Arc<FarmRenderer>> = (0..clients).map(|_| make()).collect();
+    let bars = actor_bars(&params);
+    let order = match farm.order {
+        Order::Backward => WindowOrder::Backward,
+        Order::Forward => WindowOrder::Forward,
+        Order::Random => WindowOrder::Random(0x5eed),
+    };
+    let strategy = match strategy {
+        Strategy::Static => {
+            let by = match farm.estimate_by {
+                EstimateBy::Rays => CostMeasure::Rays,
+                EstimateBy::Intersections => CostMeasure::Intersections,
+            };
+            let costs = estimate_frames(&*renderers[0], frames, &bars, farm.estimate_rays, by);
+            StrategyConfig::Static {
+                estimate_rays: farm.estimate_rays,
+                estimate_by: by,
+                costs,
+                clients,
+                line_first: true,
+                balance: farm.balance.on(),
+            }
+        }
+        Strategy::Scanbar => StrategyConfig::Scanbar,
+        Strategy::Window => StrategyConfig::Window {
+            windows: farm.windows,
+            order,
+        },
+        Strategy::Animation => StrategyConfig::Animation {
+            windows: farm.windows,
+            order,
+        },
+    };
+    let job = Job {
+        frames,
+        width: params.width,
+        height: params.height,
+        bars,
+        strategy,
+    };
+    let server = ServerConfig {
+        start_after: clients,
+        ..ServerConfig::default()
+    };
+    let client = ClientConfig {
+        threads,
+        ..ClientConfig::default()
+    };
+    let mut counts = crate::raytrace::RayCounts::default();
+    let keep = renderers.clone();
+    let out = actix::System::new()
+        .block_on(run_local(&job, server, renderers, &client))
+        .map_err(|e| e.to_string())?;
+    let frames = out
+        .frames
+        .into_iter()
+        .map(|f| {
+            let pixels = f.rgb.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+            Image {
+                width: f.width as usize,
+                height: f.height as usize,
+                pixels,
+            }
+        })
+        .collect();
+    let mut estimate = crate::raytrace::RayCounts::default();
+    for r in &keep {
+        counts.merge(&r.totals());
+        estimate.merge(&r.estimate_totals());
+    }
+    Ok(FarmResult {
+        frames,
+        stats: out.stats,
+        counts,
+        estimate,
+    })
+}
