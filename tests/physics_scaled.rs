@@ -59,16 +59,21 @@ fn close(got: f64, want: f64, what: &str) {
 fn sphere_light() {
     let base = format!("void light lamp 0 0 3 {L} {L} {L}\nlamp sphere bulb 0 0 4 0 0 2 0.25\n");
     for s in [1e-3, 1.0, 1e5] {
-        let r = scaled("sphere", &base, s, 0.0);
-        for x in [0.0, 1.5] {
-            // A sphere wholly above the horizon: E = pi L (r/d)^2 cos(theta).
-            let d2: f64 = x * x + 4.0;
-            let want = PI * L * 0.0625 / d2 * 2.0 / d2.sqrt();
-            close(
-                irradiance(&r, x * s, 0.0, s, 1),
-                want,
-                &format!("sphere s={s} x={x}"),
-            );
+        // Aimed at the centre (-dj 0): one sample is exact. Jittered
+        // (-dj 1): the mean of 1024 samples, each within 0.4% of the
+        // closed form below the centre and 7.5% at x = 1.5.
+        for (dj, n) in [(0.0, 1), (1.0, 1024)] {
+            let r = scaled("sphere", &base, s, dj);
+            for x in [0.0, 1.5] {
+                // A sphere wholly above the horizon: E = pi L (r/d)^2 cos(theta).
+                let d2: f64 = x * x + 4.0;
+                let want = PI * L * 0.0625 / d2 * 2.0 / d2.sqrt();
+                close(
+                    irradiance(&r, x * s, 0.0, s, n),
+                    want,
+                    &format!("sphere s={s} -dj {dj} x={x}"),
+                );
+            }
         }
     }
 }

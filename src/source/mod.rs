@@ -14,6 +14,8 @@ mod direct;
 #[cfg(test)]
 mod direct_tests;
 #[cfg(test)]
+mod jitter_tests;
+#[cfg(test)]
 mod rtrace_refs;
 #[cfg(test)]
 mod rtrace_sky;

@@ -2,6 +2,8 @@
 //! sources are partitioned until each part is small for its distance
 //! (`-ds`), samples aim at part centres or are jittered within them
 //! (`-dj`), and square parts of circular sources are trimmed to the disc.
+//! Spheres are sampled over the cone they subtend, not through Radiance's
+//! jittered cube (see `sphere_sample`).
 
 use super::{LightSource, SourceShape};
 use crate::material::{spot_out, RenderOptions};
@@ -164,6 +166,15 @@ pub(super) fn for_each_sample(
     if skip(src, org) {
         return;
     }
+    if let SourceShape::Sphere { radius, .. } = src.shape {
+        let dim = (1 << 16) + (sn * MAXSPART) as u32 * 3;
+        if let Some((s, d)) = sphere_sample(src.sloc, radius, org, opts.dj, rand, dim) {
+            if let Some(s) = local_limits(src, s, d) {
+                f(s);
+            }
+        }
+        return;
+    }
     for_each_part(src, org, weight, opts.ds, |part, pi, several| {
         let mut v = part.c;
         if opts.dj > FTINY {
@@ -174,7 +185,7 @@ pub(super) fn for_each_sample(
             }
         }
         if src.is_circular() && (several || opts.dj > 0.7) {
-            trim(src, &mut v);
+            trim(&mut v);
         }
         let mut dir = src.sloc + src.ss[0] * v[0] + src.ss[1] * v[1] + src.ss[2] * v[2];
         if !src.is_distant() {
@@ -203,21 +214,83 @@ pub(super) fn for_each_sample(
             return;
         }
         dom *= src.ss2 / (d * d);
-        if src.prox.is_some_and(|p| d > p) {
-            return;
+        if let Some(s) = local_limits(src, SourceSample { dir, dom }, d) {
+            f(s);
         }
-        if let Some(spot) = src.spot {
-            if spot_out(spot.siz, spot.aim, dir) {
-                return;
-            }
-            dom *= (d / (d + spot.flen)).powi(2);
-        }
-        f(SourceSample { dir, dom });
     });
 }
 
-/// Maps a square sample onto the disc (flat, distant) or the cube onto
-/// the ball (sphere), undoing the set-up's scale factors.
+/// Radiance's `srcray` checks on a local sample at distance `d`: beyond a
+/// glow's radius or outside a spotlight's cone it is dropped; a
+/// spotlight's solid angle is reduced for its focal distance.
+fn local_limits(src: &LightSource, s: SourceSample, d: f64) -> Option<SourceSample> {
+    if src.prox.is_some_and(|p| d > p) {
+        return None;
+    }
+    let mut s = s;
+    if let Some(spot) = src.spot {
+        if spot_out(spot.siz, spot.aim, s.dir) {
+            return None;
+        }
+        s.dom *= (d / (d + spot.flen)).powi(2);
+    }
+    Some(s)
+}
+
+/// One sample of a sphere of centre `c` and radius `r` seen from `org`,
+/// and the distance to its centre.
+///
+/// The sphere is seen as the cone of half-angle `alpha`, sin alpha = r/D.
+/// At `-dj 0` the sample aims at the centre with the solid angle
+/// pi sin^2 alpha, which with the cosine there is the exact irradiance of
+/// a sphere above the horizon (it lights as a point at its centre). With
+/// jitter the direction is uniform in solid angle over the cone of
+/// half-angle `beta = dj * alpha` about the centre, and `dom` is
+/// 2 pi sin^2 alpha / (1 + cos beta): the mean cosine over that cone is
+/// cos(theta) (1 + cos beta) / 2, so the mean is exact again, for any
+/// `dj`; at `dj = 1` `dom` is the cone's solid angle, so the mean is the
+/// true integral even for a sphere that crosses the horizon.
+///
+/// Radiance instead jitters a point in a cube about the centre, maps it
+/// radially onto the ball and uses pi r^2 over the squared distance to
+/// that point. The radial map crowds points toward the cube's diagonals,
+/// so the mean is low close to the sphere (3.3% at 1.5 radii on its
+/// axis, 0.2% at 3, 0.01% at 8), and the depth of the point in the ball
+/// makes each sample vary by about +-10% even far away.
+fn sphere_sample(
+    c: DVec3,
+    r: f64,
+    org: DVec3,
+    dj: f64,
+    rand: &mut impl FnMut(u32) -> f64,
+    dim: u32,
+) -> Option<(SourceSample, f64)> {
+    let v = c - org;
+    let d = v.length();
+    if d <= r * (1.0 + FTINY) {
+        return None;
+    }
+    let axis = v / d;
+    let sin2a = (r / d).powi(2);
+    if dj <= FTINY {
+        let dom = std::f64::consts::PI * sin2a;
+        return Some((SourceSample { dir: axis, dom }, d));
+    }
+    // beta = dj * alpha; 1 - cos beta as 2 sin^2(beta/2), exact for tiny cones.
+    let beta = dj.min(1.0) * sin2a.sqrt().asin();
+    let one_minus_cos_b = 2.0 * (0.5 * beta).sin().powi(2);
+    let dom = 2.0 * std::f64::consts::PI * sin2a / (2.0 - one_minus_cos_b);
+    let t = rand(dim) * one_minus_cos_b;
+    let (cos_p, sin_p) = (1.0 - t, (t * (2.0 - t)).max(0.0).sqrt());
+    let phi = 2.0 * std::f64::consts::PI * rand(dim + 1);
+    let u = super::shape::perpendicular(axis);
+    let w = axis.cross(u);
+    let dir = axis * cos_p + (u * phi.cos() + w * phi.sin()) * sin_p;
+    Some((SourceSample { dir, dom }, d))
+}
+
+/// Maps a square sample onto the disc of a disc or distant source (spheres
+/// are sampled by `sphere_sample`), undoing the set-up's scale factor.
 ///
 /// Discs use Shirley and Chiu's concentric map, which keeps areas, so each
 /// part keeps its share of the disc. Radiance maps with
@@ -226,31 +299,20 @@ pub(super) fn for_each_sample(
 /// underestimates a large disc seen on its axis (by about 6% at a distance
 /// of one radius). This departure from Radiance keeps the closed-form
 /// answer; the sample positions differ slightly.
-fn trim(src: &LightSource, v: &mut [f64; 3]) {
-    if src.is_flat() || src.is_distant() {
-        let k = std::f64::consts::FRAC_2_SQRT_PI;
-        let (a, b) = (v[0], v[1]);
-        let (r, phi) = if a == 0.0 && b == 0.0 {
-            (0.0, 0.0)
-        } else if a.abs() > b.abs() {
-            (a, std::f64::consts::FRAC_PI_4 * (b / a))
-        } else {
-            (
-                b,
-                std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b),
-            )
-        };
-        v[0] = k * r * phi.cos();
-        v[1] = k * r * phi.sin();
-        v[2] = 0.0;
-    } else if matches!(src.shape, SourceShape::Sphere { .. }) {
-        let sum: f64 = v.iter().map(|x| x * x).sum();
-        let max = v.iter().map(|x| x * x).fold(0.0, f64::max);
-        let t = if sum > FTINY * FTINY {
-            (max / sum).sqrt() / 0.7236
-        } else {
-            0.0
-        };
-        v.iter_mut().for_each(|x| *x *= t);
-    }
+fn trim(v: &mut [f64; 3]) {
+    let k = std::f64::consts::FRAC_2_SQRT_PI;
+    let (a, b) = (v[0], v[1]);
+    let (r, phi) = if a == 0.0 && b == 0.0 {
+        (0.0, 0.0)
+    } else if a.abs() > b.abs() {
+        (a, std::f64::consts::FRAC_PI_4 * (b / a))
+    } else {
+        (
+            b,
+            std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b),
+        )
+    };
+    v[0] = k * r * phi.cos();
+    v[1] = k * r * phi.sin();
+    v[2] = 0.0;
 }

@@ -24,7 +24,7 @@ fn bad(scene: &SceneDescription, prim: PrimIndex, reason: &str) -> SceneError {
 }
 
 /// Radiance's `getperpendicular` (deterministic): a unit vector normal to `n`.
-fn perpendicular(n: DVec3) -> DVec3 {
+pub(super) fn perpendicular(n: DVec3) -> DVec3 {
     let a = n.abs();
     let axis = if a.x <= a.y && a.x <= a.z {
         DVec3::X
