@@ -111,6 +111,20 @@ impl Renderer {
     }
 }
 
+impl Renderer {
+    /// The transmission of a shadow ray from the view toward source `sn`,
+    /// whose surface is `dist` along it (rpict's `drawsources` rays).
+    fn view_shadow(&self, sn: usize, ray: &Ray, dist: f64) -> Color {
+        let mut t = BvhTracer {
+            renderer: self,
+            key: RandomKey::pixel(0, 0, 0, 0),
+            next_child: 0,
+            tmax: f64::INFINITY,
+        };
+        t.shadow(ray, None, dist, &RayState::primary().shadow(sn))
+    }
+}
+
 /// The renderer's side of shading: child rays through the BVH, keyed
 /// randomness (a child's key is its parent's `child(n)` for the n-th
 /// child, so values never depend on trace order).
@@ -193,6 +207,30 @@ impl PixelSource for FrameRays<'_> {
             Some((ray, tmax)) => self.renderer.trace_primary(&ray, tmax, key),
             None => Color::ZERO,
         }
+    }
+
+    /// rpict's `drawsources` under `-dv`: sources narrower than `-ps`
+    /// pixels drawn into the filled pixels (crate::source::draw_sources),
+    /// each with view-origin shadow rays, counted as shadow rays.
+    fn draw_sources(&self, region: &mut crate::pict::SourceRegion<'_>) {
+        use crate::source::{draw_sources, small_sources};
+        let r = self.renderer;
+        if !r.opts.dv {
+            return;
+        }
+        let small = small_sources(&r.sources, self.view, self.width, region.psample);
+        if small.is_empty() {
+            return;
+        }
+        let res = (self.width, self.height);
+        draw_sources(
+            &small,
+            &r.sources,
+            self.view,
+            res,
+            region,
+            |sn, ray, dist| r.view_shadow(sn, ray, dist),
+        );
     }
 }
 

@@ -77,6 +77,8 @@ pub(super) struct Picture {
     pub hstep: u32,
     pub ystep: u32,
     pub pt: f64,
+    /// The clamped `-ps` ([`PictParams::psample`]).
+    pub psample: u32,
 }
 
 impl Picture {
@@ -90,6 +92,7 @@ impl Picture {
             hstep: params.hstep(),
             ystep: params.ystep(),
             pt: params.pt,
+            psample: params.psample(),
         }
     }
 
@@ -329,6 +332,7 @@ fn fill_bar<S: PixelSource>(
         x0: pic.x0,
         y0: pic.y0 + span.bottom,
         width: pic.width,
+        psample: pic.psample,
         pixels: &mut rows[..drawn * w],
     };
     tr.src.draw_sources(&mut region);

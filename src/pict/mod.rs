@@ -91,6 +91,9 @@ pub struct SourceRegion<'a> {
     pub y0: u32,
     /// Columns in the region.
     pub width: u32,
+    /// The clamped `-ps` the region was sampled at: sources narrower than
+    /// this many pixels are the ones interpolation may lose.
+    pub psample: u32,
     /// Row-major pixel values; row `r` is image row `y0 + r` (bottom row
     /// first, as rpict's scanbar arrays).
     pub pixels: &'a mut [Color],

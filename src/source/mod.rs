@@ -9,10 +9,15 @@
 //! Cones, cups, tubes and bubbles with a light material are an error, as in
 //! Radiance.
 //! Mirrors are not virtual sources (`-dr`, `-dp` unsupported).
+//! Sources too small for pixel sampling are drawn into the image after it
+//! (draw.rs, Radiance's srcdraw.c).
 
 mod direct;
 #[cfg(test)]
 mod direct_tests;
+mod draw;
+#[cfg(test)]
+mod draw_tests;
 #[cfg(test)]
 mod rtrace_refs;
 #[cfg(test)]
@@ -23,6 +28,7 @@ mod shape;
 mod tests;
 
 pub use direct::direct;
+pub use draw::{draw_sources, small_sources, source_poly, ImagePoly, SmallSource};
 pub use sample::SourceSample;
 
 use crate::color::Color;

@@ -172,6 +172,87 @@ impl View {
         Some((Ray::new(org, dir), tmax))
     }
 
+    /// The image point of world point `p` (Radiance's `viewloc`): `x` and
+    /// `y` in [0, 1] across the view (`y = 0` at the bottom) and `z` the
+    /// distance from the fore clipping plane, negative when `p` is behind
+    /// the view. `None` where the projection is undefined (on a
+    /// perspective view's infinite edge, a cylinder's pole, opposite a
+    /// planisphere's axis).
+    pub fn locate(&self, p: DVec3) -> Option<DVec3> {
+        let ViewFrame {
+            hvec,
+            vvec,
+            hn2,
+            vn2,
+        } = self.frame;
+        let (vd, vo) = (self.vd, self.vo);
+        let mut disp = p - self.vp;
+        let plane = |disp: DVec3| {
+            (
+                disp.dot(hvec) / hn2 + 0.5 - self.vs,
+                disp.dot(vvec) / vn2 + 0.5 - self.vl,
+            )
+        };
+        let (x, y, z) = match self.vt {
+            ViewType::Parallel => {
+                let (x, y) = plane(disp);
+                (x, y, disp.dot(vd) - vo)
+            }
+            ViewType::Perspective => {
+                let mut d = disp.dot(vd);
+                let mut z = disp.length();
+                if d < -FTINY {
+                    z = -z;
+                    d = -d;
+                } else if d <= FTINY {
+                    return None;
+                }
+                let (x, y) = plane(disp / d);
+                let inv = if z < 0.0 { -1.0 / d } else { 1.0 / d };
+                (x, y, z * (1.0 - vo * inv))
+            }
+            ViewType::Hemispherical => {
+                let d = normalize(&mut disp);
+                let (x, y) = plane(disp);
+                let z = if disp.dot(vd) < 0.0 { -d } else { d };
+                (x, y, z - vo)
+            }
+            ViewType::Cylindrical => {
+                let (dh, dd) = (disp.dot(hvec), disp.dot(vd));
+                let x = dh.atan2(dd).to_degrees() / self.vh + 0.5 - self.vs;
+                let r2 = dh * dh + dd * dd;
+                if r2 <= FTINY * FTINY {
+                    return None;
+                }
+                let inv = 1.0 / r2.sqrt();
+                let y = disp.dot(vvec) * inv / vn2 + 0.5 - self.vl;
+                (x, y, disp.length() * (1.0 - vo * inv))
+            }
+            ViewType::Angular | ViewType::Planisphere => {
+                let (mut x, mut y) = (0.5 - self.vs, 0.5 - self.vl);
+                let z = normalize(&mut disp) - vo;
+                let d = disp.dot(vd);
+                if d <= -(1.0 - FTINY) {
+                    if self.vt == ViewType::Planisphere {
+                        return None;
+                    }
+                    x += 180.0 / self.vh;
+                } else if d < 1.0 - FTINY {
+                    if self.vt == ViewType::Angular {
+                        let s = d.acos().to_degrees() / (1.0 - d * d).sqrt();
+                        x += disp.dot(hvec) * s / self.vh;
+                        y += disp.dot(vvec) * s / self.vv;
+                    } else {
+                        x += disp.dot(hvec) / ((1.0 + d) * hn2.sqrt());
+                        y += disp.dot(vvec) / ((1.0 + d) * vn2.sqrt());
+                    }
+                }
+                (x, y, z)
+            }
+        };
+        Some(DVec3::new(x, y, z))
+    }
+
     /// rpict's resolution for `-x xres -y yres -pa pa` (Radiance's
     /// `normaspect` with this view's aspect): with `pa > 0` one of the two
     /// is reduced so that pixels have aspect `pa` (height over width); with
