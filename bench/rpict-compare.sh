@@ -7,13 +7,8 @@
 # then single-thread speed on the conference room at 512x512 (rpict's time
 # includes oconv, ours includes loading).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-cd "$root"
-eval "$(bash ../shared/tools/radiance-peer target/radiance)"
-cargo build --release -q
-render=$root/target/release/render
-work=$root/target/bench/rpict-compare
-mkdir -p "$work"
+. "$(dirname "$0")/lib.sh"
+bench_setup rpict-compare release
 
 det="-ab 0 -ps 1 -pj 0 -ss 0 -dj 0"
 dflt="-ab 0"
@@ -28,7 +23,7 @@ for spec in cornell:front conference:overview; do
     "$render" "$dir/$scene.rad" $opts -vf "$dir/$view.vf" -x 256 -y 256 -o "$work/$scene-$tag-radfarm.hdr"
     "$render" compare "$work/$scene-$tag-radfarm.hdr" "$work/$scene-$tag-rpict.hdr" --reduce 128 \
       > "$work/$scene-$tag.txt"
-    fig() { awk -v k="$1" '$1 == k { print $2 }' "$work/$scene-$tag.txt"; }
+    fig() { figure "$work/$scene-$tag.txt" "$1"; }
     printf '%-11s %-26s %10s %10s %10s\n' "$scene" "$opts" "$(fig rel_rmse)" "$(fig mean_rel_error)" "$(fig bias)"
   done
 done
@@ -47,6 +42,6 @@ for i in 1 2 3; do
 done
 med() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
 mr=$(med "${t_rpict[@]}"); mo=$(med "${t_ours[@]}")
-rays=$(python3 -c "import json;print(json.load(open('$work/speed.json'))['rays']['total'])")
+rays=$(json_get "$work/speed.json" rays.total)
 printf 'rpict   %8.3f s\nradfarm %8.3f s  (%s rays, %.0f rays/s)\nratio radfarm/rpict %.3f\n' \
   "$mr" "$mo" "$rays" "$(echo "$rays / $mo" | bc -l)" "$(echo "$mo / $mr" | bc -l)"
