@@ -96,7 +96,10 @@ fn main() {
         seq.pixels,
         t.elapsed().as_secs_f64()
     );
-    println!("{:>8} {:>12} {:>8} {:>9}", "windows", "primary", "ratio", "time_s");
+    println!(
+        "{:>8} {:>12} {:>8} {:>9}",
+        "windows", "primary", "ratio", "time_s"
+    );
     for count in [1, 4, 16, 64, 256, 1024] {
         let Some(rects) = windows(&p, count) else {
             println!("{count:>8} {:>12}", "(too many)");

@@ -75,14 +75,10 @@ fn polygons_clip_measure_and_centre() {
         }
     }
     assert!(close(sum, tri.area(), 1e-12), "{sum} vs {}", tri.area());
-    // The least width of a 0.1 by 0.3 rectangle, and with y doubled.
+    // The least width of a 0.1 by 0.3 rectangle, and with y scaled by 0.1.
     let r = ImagePoly::new(&[[0.0, 0.0], [0.1, 0.0], [0.1, 0.3], [0.0, 0.3]]);
     assert!(close(r.min_width2(1.0), 0.01, 1e-15));
-    assert!(close(
-        ImagePoly::new(&r.verts()[..]).min_width2(0.01),
-        0.0009,
-        1e-15
-    ));
+    assert!(close(r.min_width2(0.01), 0.0009, 1e-15));
 }
 
 fn sphere(center: DVec3, radius: f64) -> LightSource {
