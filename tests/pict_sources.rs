@@ -19,7 +19,7 @@ use radfarm::view::View;
 use std::process::Command;
 
 /// The lamp a little off the view's axis, so that it falls on no pixel's
-/// centre and across a pixel boundary.
+/// centre, across a pixel boundary and on a base line (at `-ps 4`).
 const VIEW: &str = "-vtv -vp 0.13 -2 2.07 -vd 0 1 0.05 -vu 0 0 1 -vh 40 -vv 30";
 const OPTS: &str = "-ab 0 -ps 4 -pt .05 -pj 0 -dj 0 -ss 0";
 const EMISSION: f64 = 2e7;
@@ -105,6 +105,17 @@ fn pieces_draw_the_lamp_as_the_sequential_render_does() {
     let v = view();
     let p = params(&v);
     let fr = rays(&r, &v, &p);
+    // The lamp's image crosses a base line, shared by two pieces.
+    let small = small_sources(&r.sources, &v, p.width, 4);
+    let ys: Vec<f64> = small[0].poly.verts().iter().map(|q| q[1]).collect();
+    let row = |y: f64| (y * f64::from(p.height)) as u32;
+    let lo = row(ys.iter().copied().fold(1.0, f64::min));
+    let hi = row(ys.iter().copied().fold(0.0, f64::max));
+    let bottoms: Vec<u32> = scanbars(&p).iter().map(|b| b.bottom).collect();
+    assert!(
+        bottoms.iter().any(|y| (lo..=hi).contains(y)),
+        "lamp rows {lo}..={hi}"
+    );
     let (whole, _) = render_image(&p, &fr);
     // Every bar its own piece, bottom first: all but the top one speculate
     // and are reconciled when the line above arrives.
