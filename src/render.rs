@@ -1,6 +1,7 @@
 //! The renderer proper: a loaded scene, its geometry, materials and light
 //! sources, and the primary rays of one frame (Radiance's rpict
-//! `pixvalue` and raytrace.c's `rayvalue`/`raytrans` wired to the BVH).
+//! `pixvalue` and raytrace.c's `rayvalue`/`raytrans` wired to the BVH;
+//! srcdraw.c's `drawsources` through `PixelSource::draw_sources`).
 
 use crate::accel::{Geometry, Hit};
 use crate::color::Color;

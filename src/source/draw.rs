@@ -12,6 +12,12 @@
 //! pixel, blended with the old value. A pixel's new value depends only on
 //! its position and old value, as `crate::pict::PixelSource::draw_sources`
 //! requires.
+//!
+//! Where this differs from srcdraw.c: there is no depth buffer (rpict's
+//! `-z`); the ray's value is the shadow transmission to the source where it
+//! reaches the source's surface ([`LightSource::aim`]) and black where it
+//! misses, which is what Radiance's shadow ray aimed at that source returns
+//! when it hits another surface or nothing.
 
 use super::{LightSource, SourceSet};
 use crate::color::Color;
@@ -65,7 +71,7 @@ impl Keep {
 }
 
 impl ImagePoly {
-    /// A polygon with vertices `pts` (at most [`MAXVERT`]).
+    /// A polygon with vertices `pts` (the first ten).
     pub fn new(pts: &[[f64; 2]]) -> Self {
         let mut p = ImagePoly {
             n: 0,
