@@ -36,6 +36,34 @@ pub fn actor_bars(params: &PictParams) -> Vec<radfarm_actors::BarSpan> {
         .collect()
 }
 
+/// The `static` estimates of every scanbar of one view (5 and 20 rays per
+/// bar, counted as rays and as intersections), as a cost map stores them.
+pub fn bar_estimates(
+    renderer: &Arc<Renderer>,
+    view: &View,
+    params: PictParams,
+    jitter: f64,
+) -> Vec<crate::costmap::BarEstimate> {
+    let _ = take_counts();
+    let farm = FarmRenderer::new(renderer.clone(), vec![view.clone()], params, jitter);
+    let bars = actor_bars(&params);
+    let mut out = Vec::new();
+    for k in [5, 20] {
+        for (by, name) in [
+            (CostMeasure::Rays, "rays"),
+            (CostMeasure::Intersections, "intersections"),
+        ] {
+            let costs = farm.estimate_cost(0, &bars, k, by);
+            out.push(crate::costmap::BarEstimate {
+                rays_per_bar: k,
+                by: name.into(),
+                costs,
+            });
+        }
+    }
+    out
+}
+
 /// A speculated piece kept on this client until its line above arrives.
 struct Pending {
     output: BarsOutput,

@@ -13,6 +13,7 @@ pub mod accel;
 pub mod ambient;
 pub mod cli;
 pub mod color;
+pub mod costmap;
 pub mod farm;
 pub mod image;
 pub mod material;

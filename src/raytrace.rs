@@ -83,3 +83,8 @@ pub fn count(f: impl FnOnce(&mut RayCounts)) {
 pub fn take_counts() -> RayCounts {
     COUNTS.with(|c| c.replace(RayCounts::default()))
 }
+
+/// This thread's ray counters, left as they are.
+pub fn peek_counts() -> RayCounts {
+    COUNTS.with(|c| c.get())
+}

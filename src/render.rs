@@ -247,7 +247,7 @@ pub struct FrameResult {
 /// scanbar through the same piece code the distributed strategies use;
 /// `progress(bars_done, bars, counts_so_far)` is called after each bar.
 pub fn render_frame(
-    rays: &FrameRays,
+    rays: &impl PixelSource,
     params: &crate::pict::PictParams,
     mut progress: impl FnMut(usize, usize, &crate::raytrace::RayCounts),
 ) -> FrameResult {

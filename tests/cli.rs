@@ -200,3 +200,40 @@ fn compare_reports_figures_and_its_exit_status_follows_the_tolerances() {
         stderr(&missing)
     );
 }
+
+#[test]
+fn a_cost_map_feeds_the_simulator() {
+    let map = tmp("cost.json");
+    let out = tmp("cost.hdr");
+    let mut args = CORNELL.to_vec();
+    args.extend(["-x", "64", "-y", "64", "-o", out.to_str().unwrap()]);
+    args.extend(["--cost-map", map.to_str().unwrap()]);
+    let r = render(&args);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&map).unwrap()).unwrap();
+    let rays: u64 = json["rays"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert!(rays > 64 * 64 / 16, "{rays} rays in the cost map");
+    assert_eq!(json["estimates"].as_array().unwrap().len(), 4);
+    let s = render(&[
+        "simulate",
+        map.to_str().unwrap(),
+        "--clients",
+        "2,4",
+        "--windows",
+        "16",
+    ]);
+    assert!(s.status.success(), "{}", stderr(&s));
+    let table = String::from_utf8_lossy(&s.stdout).into_owned();
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2 * 12, "{table}");
+    for row in rows {
+        let f: Vec<&str> = row.split_whitespace().collect();
+        let (clients, speedup): (f64, f64) = (f[1].parse().unwrap(), f[2].parse().unwrap());
+        assert!(speedup > 0.0 && speedup <= clients + 1e-9, "{row}");
+    }
+}

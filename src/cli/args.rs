@@ -278,6 +278,11 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     pub views: Option<std::path::PathBuf>,
 
+    /// Write the rays each pixel cost (JSON) for `render simulate`
+    /// (sequential renders of one frame).
+    #[arg(long, value_name = "FILE.json")]
+    pub cost_map: Option<std::path::PathBuf>,
+
     #[command(flatten)]
     pub farm: super::distributed::FarmArgs,
 }

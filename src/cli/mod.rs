@@ -6,6 +6,7 @@ pub mod compare;
 pub mod distributed;
 mod output;
 mod run;
+pub mod simulate;
 mod stats;
 
 pub use args::{split_args, RenderArgs};
@@ -21,8 +22,10 @@ pub fn main() -> i32 {
 
 /// Runs the command with the given arguments (`argv[0]` is the program).
 pub fn run_with(argv: &[String]) -> i32 {
-    if argv.get(1).map(String::as_str) == Some("compare") {
-        return compare::run(&argv[1..]);
+    match argv.get(1).map(String::as_str) {
+        Some("compare") => return compare::run(&argv[1..]),
+        Some("simulate") => return simulate::run(&argv[1..]),
+        _ => {}
     }
     let split = split_args(argv.get(1..).unwrap_or(&[]));
     let mut clap_argv = vec![argv.first().cloned().unwrap_or_else(|| "render".into())];

@@ -6,6 +6,7 @@ use super::distributed::render_farm;
 use super::output;
 use super::stats::{RenderStats, Reporter};
 use crate::color::Color;
+use crate::costmap::CostRecorder;
 use crate::image;
 use crate::image::Image;
 use crate::material::RenderOptions;
@@ -186,7 +187,7 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         farm_stats = Some((r.stats, r.estimate.total()));
         (r.frames, r.counts, 0)
     } else {
-        sequential(args, &renderer, &views, params)
+        sequential(args, &renderer, &views, params)?
     };
     if nonfinite > 0 {
         eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
@@ -222,17 +223,17 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
 /// Renders every frame on this thread, with a progress bar and -t reports.
 fn sequential(
     args: &RenderArgs,
-    renderer: &Renderer,
+    renderer: &Arc<Renderer>,
     views: &[View],
     params: PictParams,
-) -> (Vec<Image>, RayCounts, u64) {
+) -> Result<(Vec<Image>, RayCounts, u64), RenderError> {
     let bars = pict::scanbars(&params).len();
     let pb = progress_bar(args, (bars * views.len()) as u64);
     let mut reporter = Reporter::new(args.report_interval);
     let (mut images, mut counts, mut nonfinite) = (Vec::new(), RayCounts::default(), 0);
     for (frame, view) in views.iter().enumerate() {
         let rays = FrameRays {
-            renderer,
+            renderer: renderer.as_ref(),
             view,
             width: params.width,
             height: params.height,
@@ -241,17 +242,34 @@ fn sequential(
         };
         let before = counts;
         let total = (bars * views.len()) as f64;
-        let f = render_frame(&rays, &params, |done, _, c| {
+        let progress = |done: usize, _: usize, c: &RayCounts| {
             let mut sofar = before;
             sofar.merge(c);
             pb.set_position((frame * bars + done) as u64);
             reporter.maybe_report(&sofar, (frame * bars + done) as f64 / total);
-        });
+        };
+        let f = match &args.cost_map {
+            Some(path) if frame == 0 => {
+                let start = Instant::now();
+                let recorder = CostRecorder::new(&rays, params.width, params.height);
+                let f = render_frame(&recorder, &params, progress);
+                let per_ray = start.elapsed().as_secs_f64() / f.counts.total().max(1) as f64;
+                let mut map = recorder.into_map(per_ray);
+                map.estimates = crate::farm::bar_estimates(renderer, view, params, args.pj);
+                let json = serde_json::to_string(&map).expect("cost map serialises");
+                std::fs::write(path, json).map_err(|source| RenderError::Stats {
+                    path: path.display().to_string(),
+                    source,
+                })?;
+                f
+            }
+            _ => render_frame(&rays, &params, progress),
+        };
         counts.merge(&f.counts);
         nonfinite += f.nonfinite;
         images.push(f.image);
     }
     pb.finish_and_clear();
     reporter.finish(&counts);
-    (images, counts, nonfinite)
+    Ok((images, counts, nonfinite))
 }
