@@ -16,6 +16,9 @@ mod direct_tests;
 #[cfg(test)]
 mod jitter_tests;
 #[cfg(test)]
+mod polygon_tests;
+mod polysamp;
+#[cfg(test)]
 mod rtrace_refs;
 #[cfg(test)]
 mod rtrace_sky;
@@ -23,6 +26,7 @@ mod sample;
 mod shape;
 #[cfg(test)]
 mod tests;
+mod triangulate;
 
 pub use direct::direct;
 pub use sample::SourceSample;
@@ -37,8 +41,12 @@ use glam::DVec3;
 pub enum SourceShape {
     /// A sphere: centre and radius.
     Sphere { center: DVec3, radius: f64 },
-    /// A polygon: its vertices (for the aiming test).
-    Polygon { verts: Vec<DVec3> },
+    /// A polygon: its vertices (for the aiming test) and, unless it is a
+    /// parallelogram (sampled along `ss`), the triangles it is sampled by.
+    Polygon {
+        verts: Vec<DVec3>,
+        pieces: Vec<[DVec3; 3]>,
+    },
     /// A disc (ring with inner radius 0).
     Disc { radius: f64 },
     /// A cylinder (Radiance's `SCYL`), seen from outside.

@@ -3,7 +3,8 @@
 //! (`-ds`), samples aim at part centres or are jittered within them
 //! (`-dj`), and square parts of circular sources are trimmed to the disc.
 //! Spheres are sampled over the cone they subtend, not through Radiance's
-//! jittered cube (see `sphere_sample`).
+//! jittered cube (see `sphere_sample`); polygons other than parallelograms
+//! by area over their triangles (polysamp.rs).
 
 use super::{LightSource, SourceShape};
 use crate::material::{spot_out, RenderOptions};
@@ -174,6 +175,25 @@ pub(super) fn for_each_sample(
             }
         }
         return;
+    }
+    if let SourceShape::Polygon { pieces, .. } = &src.shape {
+        if !pieces.is_empty() {
+            let opt = (opts.ds, opts.dj);
+            return super::polysamp::for_each_sample(
+                src,
+                pieces,
+                sn,
+                org,
+                weight,
+                opt,
+                rand,
+                |s, d| {
+                    if let Some(s) = local_limits(src, s, d) {
+                        f(s);
+                    }
+                },
+            );
+        }
     }
     for_each_part(src, org, weight, opts.ds, |part, pi, several| {
         let mut v = part.c;

@@ -201,7 +201,8 @@ fn polygon(
         .iter()
         .map(|v| v.distance(src.sloc))
         .fold(0.0, f64::max);
-    src.ss = if n == 4 {
+    let parallelogram = super::triangulate::is_parallelogram(&verts);
+    src.ss = if parallelogram {
         [
             (verts[1] - verts[0]) * 0.5,
             (verts[3] - verts[0]) * 0.5,
@@ -210,7 +211,12 @@ fn polygon(
     } else {
         flat_ss(src.snorm, area)
     };
-    src.shape = SourceShape::Polygon { verts };
+    let pieces = if parallelogram {
+        Vec::new()
+    } else {
+        super::triangulate::triangulate(&verts, src.snorm)
+    };
+    src.shape = SourceShape::Polygon { verts, pieces };
     Ok(())
 }
 
@@ -236,7 +242,7 @@ pub(super) fn aim(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
             ((org + dir * t).distance_squared(src.sloc) <= radius * radius).then_some(t)
         }
         SourceShape::Cylinder { p0, p1, radius } => cylinder_hit(*p0, *p1, *radius, org, dir),
-        SourceShape::Polygon { verts } => {
+        SourceShape::Polygon { verts, .. } => {
             let t = plane_hit(src, org, dir)?;
             inside_polygon(verts, src.snorm, org + dir * t).then_some(t)
         }
@@ -277,15 +283,8 @@ fn plane_hit(src: &LightSource, org: DVec3, dir: DVec3) -> Option<f64> {
 
 /// Point-in-polygon by crossings, in the plane's projection that drops
 /// the normal's largest axis (concave polygons too).
-fn inside_polygon(verts: &[DVec3], n: DVec3, p: DVec3) -> bool {
-    let a = n.abs();
-    let (x, y) = if a.x >= a.y && a.x >= a.z {
-        (1, 2)
-    } else if a.y >= a.z {
-        (2, 0)
-    } else {
-        (0, 1)
-    };
+pub(super) fn inside_polygon(verts: &[DVec3], n: DVec3, p: DVec3) -> bool {
+    let (x, y) = super::triangulate::plane_axes(n);
     let (px, py) = (p[x], p[y]);
     let mut inside = false;
     let mut j = verts.len() - 1;
