@@ -4,18 +4,19 @@
 //! square of the polygon's area and loses what falls outside it).
 //!
 //! Each triangle is halved across its longest side until every part is at
-//! least its longest side over `-ds` away from the point, within a share
-//! of the `MAXSPART` budget; a sample aims at a part's centroid, or with
-//! `-dj` at a point drawn uniformly from the part shrunk by `dj` about its
-//! centroid. A jittered sample stands for the part's area seen from the
-//! point (cosine over squared distance), so at `-dj 1` the mean is the
-//! exact irradiance; the parts tile the polygon exactly. At `-dj 0` a
-//! sample aims along its part's irradiance vector and stands for that
-//! vector's length, so a Lambertian receiver wholly below the part gets
-//! its exact irradiance whatever `-ds` (aiming at the centroid with the
-//! exact solid angle is still 0.5% off at 64 parts for a 4 x 4 frame 1.5
-//! above the point). Rectangles keep Radiance's area over squared distance
-//! at their parts' centres, so they still match rpict.
+//! least its longest side over `-ds` away from the point, within an equal
+//! share of the `MAXSPART` budget (at least one part per triangle; at
+//! `-ds 0` each triangle is one part). With `-dj` a sample aims at a point
+//! drawn uniformly from the part shrunk by `dj` about its centroid and
+//! stands for the part's area seen from there (cosine over squared
+//! distance), so at `-dj 1` the mean is the exact irradiance: the parts
+//! tile the polygon exactly. At `-dj 0` a sample aims along its part's
+//! irradiance vector and stands for that vector's length, so a Lambertian
+//! receiver with the whole part above its horizon gets the exact
+//! irradiance whatever `-ds` (aiming at the centroid with the exact solid
+//! angle is still 0.5% off at 64 parts for a 4 x 4 frame 1.5 above the
+//! point). Parallelograms keep Radiance's area over squared distance at
+//! their parts' centres (sample.rs), so rectangles still match rpict.
 
 use super::sample::{SourceSample, MAXSPART};
 use super::LightSource;
