@@ -9,7 +9,8 @@
 //! Layout: [`messages`] holds every wire message (plain serde data, no actor
 //! addresses); [`renderer`] the [`PieceRenderer`] trait the radfarm crate
 //! implements; [`server`], [`client`], [`ambient`] and [`relay`] the actors;
-//! [`local`] starts a server and K clients in one process. Pieces render on
+//! [`local`] starts a server and K clients in one process; [`remote`] is the
+//! transport across hosts. Pieces render on
 //! tokio's blocking pool ([`worker`]), never on an actix arbiter thread.
 
 pub mod ambient;
@@ -21,6 +22,7 @@ pub mod local;
 pub mod messages;
 pub mod policy;
 pub mod relay;
+pub mod remote;
 pub mod renderer;
 pub mod server;
 pub mod sim;

@@ -1,0 +1,103 @@
+//! The transport under the remote actors (issue 7): framed, size-capped
+//! MessagePack over TCP, a handshake with version check and shared-secret
+//! admission, and heartbeats both ways.
+//!
+//! No Radiance counterpart: rpiece shares a picture file and a sync file
+//! over NFS; this replaces that with messages. Layout: [`frame`] the wire
+//! records and the length-delimited codec; [`auth`] the secret, the HMAC
+//! proofs and the listening rule; [`handshake`] the opening exchange;
+//! [`connection`] one admitted connection and its [`Peer`] handle;
+//! [`listener`] listening and dialing; [`error`] why a connection ends.
+//! All of it runs on plain tokio tasks, never on an actix arbiter.
+//!
+//! Not here yet: reconnect with backoff, the rule for both sides dialing at
+//! once, and the actor addresses (`tell`/`ask`) built on top.
+
+pub mod auth;
+pub mod connection;
+pub mod error;
+pub mod frame;
+pub mod handshake;
+pub mod listener;
+
+use std::collections::HashSet;
+use std::sync::Arc;
+use std::time::Duration;
+
+use parking_lot::RwLock;
+
+pub use auth::{check_listen, AdmissionError, Secret, TOKEN_ENV};
+pub use connection::{ConnId, Event, Peer};
+pub use error::TransportError;
+pub use frame::{encode_message, ActorName, Envelope, Mail, NodeId, DEFAULT_MAX_FRAME};
+pub use listener::{accept_stream, connect, connect_stream, Listener};
+
+use crate::messages::PROTOCOL_VERSION;
+
+/// The actors this node hosts; a message for any other closes its connection.
+#[derive(Clone, Debug, Default)]
+pub struct Directory(Arc<RwLock<HashSet<ActorName>>>);
+
+impl Directory {
+    /// A directory of `names`.
+    pub fn of(names: impl IntoIterator<Item = ActorName>) -> Directory {
+        Directory(Arc::new(RwLock::new(names.into_iter().collect())))
+    }
+
+    /// Adds an actor (seen at once by every connection sharing this directory).
+    pub fn insert(&self, name: ActorName) {
+        self.0.write().insert(name);
+    }
+
+    /// Removes an actor.
+    pub fn remove(&self, name: &ActorName) {
+        self.0.write().remove(name);
+    }
+
+    /// Whether this node hosts `name`.
+    pub fn contains(&self, name: &ActorName) -> bool {
+        self.0.read().contains(name)
+    }
+}
+
+/// Settings shared by every connection of a node.
+#[derive(Clone, Debug)]
+pub struct TransportConfig {
+    /// This node's identity.
+    pub node: NodeId,
+    /// The farm's shared secret (none: only nodes without one are admitted).
+    pub secret: Option<Secret>,
+    /// The actors hosted here.
+    pub actors: Directory,
+    /// Cap on one frame's payload, both ways.
+    pub max_frame: usize,
+    /// How often each side sends a heartbeat.
+    pub heartbeat_interval: Duration,
+    /// Silence after which the peer is down.
+    pub heartbeat_timeout: Duration,
+    /// Time allowed for the handshake.
+    pub handshake_timeout: Duration,
+    /// Frames queued per connection (and events per receiver) before
+    /// senders wait.
+    pub queue: usize,
+    /// The protocol version spoken; [`PROTOCOL_VERSION`] except in tests.
+    pub protocol_version: u32,
+}
+
+impl TransportConfig {
+    /// Defaults: 64 MiB frames, a heartbeat every 500 ms, down after 3 s of
+    /// silence, 10 s for the handshake.
+    pub fn new(node: NodeId, secret: Option<Secret>, actors: Directory) -> TransportConfig {
+        TransportConfig {
+            node,
+            secret,
+            actors,
+            max_frame: DEFAULT_MAX_FRAME,
+            heartbeat_interval: Duration::from_millis(500),
+            heartbeat_timeout: Duration::from_secs(3),
+            handshake_timeout: Duration::from_secs(10),
+            queue: 256,
+            protocol_version: PROTOCOL_VERSION,
+        }
+    }
+}
