@@ -1,19 +1,21 @@
 //! Heartbeats both ways (issue 7): a connection whose peer keeps talking
 //! stays up indefinitely, and a peer silent past the timeout is reported
-//! down, on either side, at the timeout. Runs on tokio's paused clock over an
+//! down, on either side, at the timeout; silence means no byte at all, so a
+//! large frame arriving slowly is not silence. Runs on tokio's paused clock over an
 //! in-memory pipe, so the times are exact and nothing sleeps for real.
 
 use std::time::Duration;
 
 use futures::SinkExt;
-use radfarm_actors::messages::ClientId;
-use radfarm_actors::remote::frame::{encode, FrameCodec, Wire};
+use radfarm_actors::layout::Rect;
+use radfarm_actors::messages::{ClientId, PieceCounters, PieceId, PixelBlock, ToServer};
+use radfarm_actors::remote::frame::{encode, encode_message, FrameCodec, Wire};
 use radfarm_actors::remote::handshake::{client_handshake, server_handshake};
 use radfarm_actors::remote::{
-    accept_stream, connect_stream, ActorName, Directory, Event, Mail, NodeId, Secret,
+    accept_stream, connect_stream, ActorName, Directory, Envelope, Event, Mail, NodeId, Secret,
     TransportConfig, TransportError,
 };
-use tokio::io::DuplexStream;
+use tokio::io::{AsyncWriteExt, DuplexStream};
 use tokio::sync::mpsc::Receiver;
 use tokio::time::Instant;
 use tokio_util::codec::Framed;
@@ -151,6 +153,58 @@ async fn each_heartbeat_restarts_the_timeout() {
         manual.send(beat.clone()).await.unwrap();
         last = Instant::now();
     }
+    let down = expect_timeout(&mut events).await;
+    assert_at_timeout(last, down);
+}
+
+#[tokio::test(start_paused = true)]
+async fn a_large_frame_arriving_slowly_is_not_silence() {
+    let (a, b) = tokio::io::duplex(1 << 16);
+    let (tx, mut events) = tokio::sync::mpsc::channel(16);
+    let scfg = server_cfg();
+    let ccfg = client_cfg();
+    let mut manual = Framed::new(b, FrameCodec::new(ccfg.max_frame));
+    let (accepted, dialed) = tokio::join!(
+        accept_stream(a, &scfg, tx),
+        client_handshake::<DuplexStream, Mail>(&mut manual, &ccfg)
+    );
+    accepted.unwrap();
+    dialed.unwrap();
+    expect_up(&mut events).await;
+    let mut raw = manual.into_inner();
+    // A 120 KB pixel block, sent in ten pieces 2.5 s apart: 22.5 s for one
+    // frame, far past the 3 s timeout, yet never 3 s without a byte.
+    let rect = Rect {
+        x0: 0,
+        y0: 0,
+        x1: 100,
+        y1: 100,
+    };
+    let envelope = Envelope {
+        to: ActorName::Server,
+        body: Mail::Server(ToServer::Done {
+            client: ClientId(1),
+            piece: PieceId(3),
+            pixels: PixelBlock::from_rgb(rect, &vec![[1.0, 2.0, 3.0]; 100 * 100]),
+            counters: PieceCounters::default(),
+        }),
+    };
+    let payload = encode_message(&envelope).unwrap();
+    let mut frame = (payload.len() as u32).to_be_bytes().to_vec();
+    frame.extend_from_slice(&payload);
+    let mut last = Instant::now();
+    for chunk in frame.chunks(frame.len().div_ceil(10)) {
+        tokio::time::sleep(Duration::from_millis(2500)).await;
+        assert!(events.try_recv().is_err(), "an event mid-frame");
+        raw.write_all(chunk).await.unwrap();
+        last = Instant::now();
+    }
+    match events.recv().await {
+        Some(Event::Message { envelope: got, .. }) => assert_eq!(got, envelope),
+        other => panic!("expected the block, got {other:?}"),
+    }
+    // Half of another frame, then nothing: down 3 s after the last byte.
+    raw.write_all(&frame[..frame.len() / 2]).await.unwrap();
     let down = expect_timeout(&mut events).await;
     assert_at_timeout(last, down);
 }

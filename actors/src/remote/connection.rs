@@ -17,10 +17,12 @@ use futures::{SinkExt, StreamExt};
 use serde::{de::DeserializeOwned, Serialize};
 use tokio::io::{AsyncRead, AsyncWrite};
 use tokio::sync::{mpsc, oneshot};
+use tokio_util::codec::{Framed, FramedParts};
 
 use super::error::TransportError;
 use super::frame::{decode, encode, encode_message, Envelope, NodeId, Wire};
 use super::handshake::FramedStream;
+use super::watched::{LastHeard, Watched};
 use super::TransportConfig;
 
 /// A connection's number, unique in this process.
@@ -153,9 +155,11 @@ pub fn start<S, T>(
     announce: bool,
 ) -> Peer<T>
 where
-    S: AsyncRead + AsyncWrite + Send + 'static,
+    S: AsyncRead + AsyncWrite + Unpin + Send + 'static,
     T: Serialize + DeserializeOwned + Send + 'static,
 {
+    let last = LastHeard::now();
+    let framed = watch(framed, last.clone());
     let (tx, rx) = mpsc::channel(cfg.queue);
     let peer = Peer {
         conn: ConnId::next(),
@@ -183,7 +187,7 @@ where
     };
     let up = announce.then(|| peer.clone());
     tokio::spawn(async move {
-        let error = reader.run(stream, up, done_rx).await;
+        let error = reader.run(stream, last, up, done_rx).await;
         // Tell the peer why, when the fault is theirs; give the writer a
         // moment to say so, then make sure it is gone.
         let _ = kill_tx.send(error.to_string());
@@ -204,6 +208,18 @@ where
     peer
 }
 
+/// The same framed stream, its reads noted in `last`.
+fn watch<S: AsyncRead + AsyncWrite>(
+    framed: FramedStream<S>,
+    last: LastHeard,
+) -> FramedStream<Watched<S>> {
+    let old = framed.into_parts();
+    let mut parts = FramedParts::new::<Bytes>(Watched::new(old.io, last), old.codec);
+    parts.read_buf = old.read_buf;
+    parts.write_buf = old.write_buf;
+    Framed::from_parts(parts)
+}
+
 struct Reader<T> {
     conn: ConnId,
     node: NodeId,
@@ -216,6 +232,7 @@ impl<T: DeserializeOwned> Reader<T> {
     async fn run<S>(
         &self,
         mut stream: SplitStream<FramedStream<S>>,
+        last: LastHeard,
         up: Option<Peer<T>>,
         mut writer_done: oneshot::Receiver<TransportError>,
     ) -> TransportError
@@ -228,16 +245,26 @@ impl<T: DeserializeOwned> Reader<T> {
             }
         }
         let timeout = self.cfg.heartbeat_timeout;
+        let silence = tokio::time::sleep_until(last.get() + timeout);
+        tokio::pin!(silence);
         loop {
             let frame = tokio::select! {
-                r = tokio::time::timeout(timeout, stream.next()) => r,
+                frame = stream.next() => frame,
                 w = &mut writer_done => return w.unwrap_or(TransportError::ClosedLocally),
+                () = &mut silence => {
+                    // Any byte heard since counts, even inside a frame.
+                    let due = last.get() + timeout;
+                    if due <= tokio::time::Instant::now() {
+                        return TransportError::HeartbeatTimeout(timeout);
+                    }
+                    silence.as_mut().reset(due);
+                    continue;
+                }
             };
             let wire = match frame {
-                Err(_) => return TransportError::HeartbeatTimeout(timeout),
-                Ok(None) => return TransportError::Closed,
-                Ok(Some(Err(e))) => return e,
-                Ok(Some(Ok(bytes))) => match decode::<T>(&bytes) {
+                None => return TransportError::Closed,
+                Some(Err(e)) => return e,
+                Some(Ok(bytes)) => match decode::<T>(&bytes) {
                     Ok(wire) => wire,
                     Err(e) => return e,
                 },

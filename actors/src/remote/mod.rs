@@ -7,7 +7,8 @@
 //! records and the length-delimited codec; [`auth`] the secret, the HMAC
 //! proofs and the listening rule; [`handshake`] the opening exchange;
 //! [`connection`] one admitted connection and its [`Peer`] handle;
-//! [`listener`] listening and dialing; [`error`] why a connection ends.
+//! [`listener`] listening and dialing; [`watched`] when bytes last came;
+//! [`error`] why a connection ends.
 //! All of it runs on plain tokio tasks, never on an actix arbiter.
 //!
 //! Not here yet: reconnect with backoff, the rule for both sides dialing at
@@ -19,6 +20,7 @@ pub mod error;
 pub mod frame;
 pub mod handshake;
 pub mod listener;
+pub mod watched;
 
 use std::collections::HashSet;
 use std::sync::Arc;
