@@ -208,3 +208,14 @@ async fn a_large_frame_arriving_slowly_is_not_silence() {
     let down = expect_timeout(&mut events).await;
     assert_at_timeout(last, down);
 }
+
+#[tokio::test(start_paused = true)]
+async fn a_dialer_that_never_answers_is_refused_at_the_handshake_deadline() {
+    let (a, _mute) = tokio::io::duplex(1 << 16);
+    let (tx, _events) = tokio::sync::mpsc::channel::<Event<Mail>>(16);
+    let scfg = server_cfg();
+    let start = Instant::now();
+    let err = accept_stream(a, &scfg, tx).await.unwrap_err();
+    assert_eq!(err.to_string(), "handshake not completed within 10s");
+    assert_eq!(Instant::now() - start, scfg.handshake_timeout);
+}

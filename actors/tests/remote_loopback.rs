@@ -60,6 +60,13 @@ async fn messages_flow_both_ways_and_one_encoding_goes_to_many() {
         expect_down(&mut e2, p2.conn()).await,
         TransportError::ClosedLocally
     ));
+    // A closed connection says so on send, at both ends.
+    for peer in [&p2, &s2] {
+        let err = peer.send(&want(4)).await.unwrap_err();
+        assert_eq!(err.to_string(), "the connection is down");
+    }
+    // The other connection is unaffected.
+    round_trip(&mut events, &s1, &p1, &mut e1, 5).await;
 }
 
 /// Dials with `client` and returns the client's error and the server's.
