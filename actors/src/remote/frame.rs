@@ -298,4 +298,50 @@ mod tests {
             "undecodable message: 1 trailing bytes after the message"
         );
     }
+
+    #[test]
+    fn a_huge_declared_blob_fails_without_allocating_it() {
+        let wire: Wire<()> = Wire::Challenge {
+            version: 1,
+            server: NodeId::new("s"),
+            nonce: Blob(vec![0; 70_000]),
+        };
+        let bytes = encode(&wire).unwrap().to_vec();
+        let header = [0xc6, 0x00, 0x01, 0x11, 0x70];
+        let at = bytes.windows(5).position(|w| w == header).unwrap();
+        let mut forged = bytes[..at].to_vec();
+        forged.extend_from_slice(&[0xc6, 0xff, 0xff, 0xff, 0xff, 1, 2, 3]);
+        let err = decode::<Mail>(&forged).unwrap_err();
+        assert!(matches!(err, TransportError::Decode(_)), "{err}");
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_bytes_decode_to_frames_or_an_error_without_panicking(
+            bytes in proptest::collection::vec(proptest::num::u8::ANY, 0..2048),
+            cut in 0usize..2048,
+        ) {
+            let mut codec = FrameCodec::new(1024);
+            let cut = cut.min(bytes.len());
+            let mut src = BytesMut::from(&bytes[..cut]);
+            let mut rest = &bytes[cut..];
+            loop {
+                match codec.decode(&mut src) {
+                    Ok(Some(frame)) => {
+                        let _ = decode::<Mail>(&frame);
+                    }
+                    Ok(None) if rest.is_empty() => {
+                        let _ = codec.decode_eof(&mut src);
+                        break;
+                    }
+                    Ok(None) => {
+                        src.extend_from_slice(rest);
+                        rest = &[];
+                    }
+                    Err(_) => break,
+                }
+                proptest::prop_assert!(src.capacity() <= 4096 + 1024);
+            }
+        }
+    }
 }
