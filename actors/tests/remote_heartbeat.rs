@@ -95,7 +95,9 @@ async fn talking_peers_stay_up_for_a_minute() {
 
 #[tokio::test(start_paused = true)]
 async fn a_silent_client_is_down_at_the_timeout() {
-    let (a, b) = tokio::io::duplex(1 << 16);
+    // A 16-byte pipe: the server's heartbeats soon fill it and its writer
+    // blocks, which must not delay the report.
+    let (a, b) = tokio::io::duplex(16);
     let (tx, mut events) = tokio::sync::mpsc::channel(16);
     let scfg = server_cfg();
     let ccfg = client_cfg();

@@ -8,7 +8,8 @@
 //! into one flush, and a heartbeat every interval.
 
 use std::marker::PhantomData;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 use bytes::Bytes;
@@ -81,6 +82,8 @@ pub struct Peer<T> {
     node: NodeId,
     cap: usize,
     tx: mpsc::Sender<Outbound>,
+    /// Set before [`Event::Down`] is sent.
+    down: Arc<AtomicBool>,
     _body: PhantomData<fn(T)>,
 }
 
@@ -91,6 +94,7 @@ impl<T> Clone for Peer<T> {
             node: self.node.clone(),
             cap: self.cap,
             tx: self.tx.clone(),
+            down: self.down.clone(),
             _body: PhantomData,
         }
     }
@@ -127,6 +131,9 @@ impl<T: Serialize> Peer<T> {
     /// encoding can go to many peers. A frame over the cap fails this send
     /// only.
     pub async fn send_frame(&self, frame: Bytes) -> Result<(), TransportError> {
+        if self.down.load(Ordering::Acquire) {
+            return Err(TransportError::NotConnected);
+        }
         if frame.len() > self.cap {
             return Err(TransportError::MessageTooLarge {
                 len: frame.len(),
@@ -166,6 +173,7 @@ where
         node,
         cap: cfg.max_frame,
         tx,
+        down: Arc::new(AtomicBool::new(false)),
         _body: PhantomData,
     };
     let (sink, stream) = framed.split();
@@ -186,11 +194,20 @@ where
         events,
     };
     let up = announce.then(|| peer.clone());
+    let down = peer.down.clone();
     tokio::spawn(async move {
         let error = reader.run(stream, last, up, done_rx).await;
-        // Tell the peer why, when the fault is theirs; give the writer a
-        // moment to say so, then make sure it is gone.
+        down.store(true, Ordering::Release);
+        // Tell the peer why (the writer sends it as `Refused`), report the
+        // connection down at once, then give the writer a moment to finish
+        // before making sure it is gone.
         let _ = kill_tx.send(error.to_string());
+        let event = Event::Down {
+            conn: reader.conn,
+            node: reader.node,
+            error,
+        };
+        let _ = reader.events.send(event).await;
         let abort = writer.abort_handle();
         if tokio::time::timeout(Duration::from_secs(1), writer)
             .await
@@ -198,12 +215,6 @@ where
         {
             abort.abort();
         }
-        let down = Event::Down {
-            conn: reader.conn,
-            node: reader.node,
-            error,
-        };
-        let _ = reader.events.send(down).await;
     });
     peer
 }
