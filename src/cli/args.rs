@@ -28,7 +28,18 @@ const RPICT_WORDS: &[(&str, usize)] = &[
     ("lw", 1),
     ("av", 3),
     ("ab", 1),
+    ("aa", 1),
+    ("ar", 1),
+    ("ad", 1),
+    ("as", 1),
+    ("aw", 1),
+    ("af", 1),
 ];
+
+/// rpict's ambient list options: a modifier name or a file of names each.
+/// They are taken out in order (switching between include and exclude
+/// starts a new list, as in Radiance), not given to clap.
+const AMBIENT_LIST_WORDS: &[&str] = &["-ae", "-ai", "-aE", "-aI"];
 
 /// rpict's boolean switches, their clap names and defaults: `-dv` alone
 /// toggles, `-dv+` sets, `-dv-` clears, as Radiance's option parser does.
@@ -48,11 +59,14 @@ fn view_arity(word: &str) -> Option<usize> {
     }
 }
 
-/// The arguments split into view options (in order) and the rest (for clap).
+/// The arguments split into view options (in order), ambient list options
+/// (in order) and the rest (for clap).
 #[derive(Debug, Default, PartialEq)]
 pub struct SplitArgs {
     pub view: Vec<String>,
     pub rest: Vec<String>,
+    /// `-ae NAME`, `-ai NAME`, `-aE FILE`, `-aI FILE`, as given.
+    pub ambient_list: Vec<String>,
 }
 
 /// Separates view options from the rest and rewrites rpict's multi-letter
@@ -72,6 +86,12 @@ pub fn split_args(args: &[String]) -> SplitArgs {
         if let Some(n) = view_arity(a) {
             let end = (i + 1 + n).min(args.len());
             out.view.extend(args[i..end].iter().cloned());
+            i = end;
+            continue;
+        }
+        if AMBIENT_LIST_WORDS.contains(&a.as_str()) {
+            let end = (i + 2).min(args.len());
+            out.ambient_list.extend(args[i..end].iter().cloned());
             i = end;
             continue;
         }
@@ -125,6 +145,13 @@ const VIEW_HELP: &str = "\
 rpict's options of several letters are shown above in long form (--ps, --dj,
 --irradiance=on); type them as rpict does (-ps 1, -dj .5, -i, -dv-) or long.
 Not supported: -dr and -dp (mirrors are not virtual light sources yet).
+
+Ambient modifier lists (rpict's, applied in order; switching between
+include and exclude starts a new list):
+  -ae MOD         no ambient calculation for surfaces of modifier MOD (-av instead)
+  -ai MOD         ambient calculation only for modifiers given with -ai/-aI
+  -aE FILE        as -ae for each modifier name in FILE
+  -aI FILE        as -ai for each modifier name in FILE
 
 View options (rpict's, applied in the order given; later ones override):
   -vf FILE        read view options from a Radiance view file (VIEW= lines too)
@@ -241,14 +268,56 @@ pub struct RenderArgs {
     #[arg(long = "lw", default_value_t = 1e-3, value_name = "F")]
     pub lw: f64,
 
-    /// rpict -ab: ambient bounces. Only 0 for now: the ambient cache is not
-    /// built yet, so indirect light is the constant -av.
+    /// rpict -ab: ambient bounces, the diffuse interreflections computed
+    /// (0: indirect light is the constant -av).
     #[arg(long = "ab", default_value_t = 0, value_name = "N")]
     pub ab: u32,
 
-    /// rpict -av R G B: ambient value, the constant indirect radiance.
+    /// rpict -aa: ambient accuracy, the error allowed when interpolating
+    /// cached values (0: no cache, every diffuse hit samples a hemisphere).
+    #[arg(long = "aa", default_value_t = 0.2, value_name = "F")]
+    pub aa: f64,
+
+    /// rpict -ar: ambient resolution; cached values are not spaced closer
+    /// than the scene size over N (0: no limit).
+    #[arg(
+        long = "ar",
+        default_value_t = 64,
+        value_name = "N",
+        allow_hyphen_values = true
+    )]
+    pub ar: i32,
+
+    /// rpict -ad: ambient divisions, hemisphere samples of a first-bounce value.
+    #[arg(long = "ad", default_value_t = 512, value_name = "N")]
+    pub ad: u32,
+
+    /// rpict -as: ambient super-samples, extra samples where divisions disagree.
+    #[arg(long = "as", default_value_t = 128, value_name = "N")]
+    pub r#as: u32,
+
+    /// rpict -av R G B: ambient value, the indirect radiance beyond the last
+    /// bounce (and everywhere at -ab 0).
     #[arg(long = "av", num_args = 3, value_names = ["R", "G", "B"], default_values_t = [0.0, 0.0, 0.0])]
     pub av: Vec<f64>,
+
+    /// rpict -aw: weight of -av against the running average of computed values.
+    #[arg(long = "aw", default_value_t = 0, value_name = "N")]
+    pub aw: u32,
+
+    /// rpict -af: ambient file; its values (Radiance's format, ours or
+    /// rpict's) are loaded before rendering and new ones appended.
+    #[arg(long = "af", value_name = "FILE")]
+    pub af: Option<PathBuf>,
+
+    /// Threads sharing one ambient cache (default: every core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+
+    /// Mixed into every random number (the frame part of each key): renders
+    /// with different seeds are independent; 0 is the unseeded render.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub seed: u32,
 
     /// rpict -t: report progress to standard error every N seconds (0: never).
     #[arg(short = 't', default_value_t = 0, value_name = "SECONDS")]
@@ -288,5 +357,19 @@ mod tests {
         ]));
         assert_eq!(a.view, s(&["-vf", "v.vf", "-vp", "1", "2", "3", "-vth"]));
         assert_eq!(a.rest, s(&["-x", "64", "a.rad", "--ps", "1"]));
+    }
+
+    #[test]
+    fn ambient_options_in_rpicts_spelling() {
+        let a = split_args(&s(&[
+            "-ab", "2", "-ae", "glass", "-aa", ".1", "-aI", "f.txt", "-af", "x.amb",
+        ]));
+        assert_eq!(a.ambient_list, s(&["-ae", "glass", "-aI", "f.txt"]));
+        assert_eq!(a.rest, s(&["--ab", "2", "--aa", ".1", "--af", "x.amb"]));
+        let mut argv = s(&["render", "a.rad"]);
+        argv.extend(a.rest);
+        let r = RenderArgs::try_parse_from(&argv).unwrap();
+        assert_eq!((r.ab, r.aa, r.ar, r.ad, r.r#as, r.aw), (2, 0.1, 64, 512, 128, 0));
+        assert_eq!(r.af.as_deref(), Some(std::path::Path::new("x.amb")));
     }
 }

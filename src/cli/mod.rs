@@ -1,6 +1,7 @@
 //! The `render` command line (Radiance's rpict, with rad's habit of taking
 //! scene files directly): options in rpict's spelling, output by extension.
 
+mod ambient;
 mod args;
 pub mod compare;
 mod run;
@@ -32,7 +33,7 @@ pub fn run_with(argv: &[String]) -> i32 {
             return if e.use_stderr() { 2 } else { 0 };
         }
     };
-    match run::render(&args, &split.view) {
+    match run::render(&args, &split.view, &split.ambient_list) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("render: {e}");

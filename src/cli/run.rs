@@ -7,7 +7,8 @@ use crate::color::Color;
 use crate::image;
 use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
-use crate::render::{render_frame, FrameRays, FrameResult, Renderer};
+use super::ambient;
+use crate::render::{render_frame, render_frame_threads, seeded_frame, FrameRays, FrameResult, Renderer};
 use crate::scene::{self, LoadOptions};
 use crate::view::View;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -24,6 +25,8 @@ pub enum RenderError {
     View(#[from] crate::view::ViewError),
     #[error("{0}")]
     Image(#[from] crate::image::ImageError),
+    #[error("{0}")]
+    Ambient(#[from] crate::ambient::AmbientError),
     #[error("{0}")]
     Usage(String),
     #[error("cannot write statistics to \"{path}\": {source}")]
@@ -57,12 +60,6 @@ fn render_options(args: &RenderArgs) -> Result<RenderOptions, RenderError> {
         return Err(RenderError::Usage(format!(
             "-dr {} is not supported: mirrors are not virtual light sources yet",
             args.dr
-        )));
-    }
-    if args.ab != 0 {
-        return Err(RenderError::Usage(format!(
-            "-ab {} is not supported yet: indirect light is the constant -av (use -ab 0)",
-            args.ab
         )));
     }
     for (name, v) in [("-dj", args.dj), ("-dc", args.dc)] {
@@ -109,8 +106,13 @@ fn progress_bar(args: &RenderArgs, bars: u64) -> ProgressBar {
     pb
 }
 
-/// Runs one render as the arguments say.
-pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError> {
+/// Runs one render as the arguments say; `view_args` and `ambient_list`
+/// are the view and ambient list options in the order given.
+pub fn render(
+    args: &RenderArgs,
+    view_args: &[String],
+    ambient_list: &[String],
+) -> Result<(), RenderError> {
     let start = Instant::now();
     let exposure = args
         .exposure
@@ -127,7 +129,14 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
     for w in &loaded.warnings {
         eprintln!("render: warning: {w}");
     }
-    let renderer = Renderer::new(loaded.scene, render_options(args)?)?;
+    let mut renderer = Renderer::new(loaded.scene, render_options(args)?)?;
+    let scene_name = args
+        .scenes
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let af = ambient::setup(&mut renderer, args, ambient_list, &scene_name)?;
     let (width, height) = view.fit_resolution(args.xres, args.yres, args.pixel_aspect);
     if width == 0 || height == 0 {
         return Err(RenderError::Usage(format!(
@@ -146,8 +155,11 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         width,
         height,
         jitter: args.pj,
-        frame: 0,
+        frame: seeded_frame(0, args.seed),
     };
+    let threads = args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
 
     let pb = progress_bar(args, pict::scanbars(&params).len() as u64);
     let mut reporter = Reporter::new(args.report_interval);
@@ -155,12 +167,19 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         image: img,
         counts,
         nonfinite,
-    } = render_frame(&rays, &params, |done, bars, c| {
-        pb.set_position(done as u64);
-        reporter.maybe_report(c, done as f64 / bars as f64);
-    });
+    } = if threads <= 1 {
+        render_frame(&rays, &params, |done, bars, c| {
+            pb.set_position(done as u64);
+            reporter.maybe_report(c, done as f64 / bars as f64);
+        })
+    } else {
+        render_frame_threads(&rays, &params, threads)
+    };
     pb.finish_and_clear();
     reporter.finish(&counts);
+    if let Some(af) = &af {
+        af.finish()?;
+    }
     if nonfinite > 0 {
         eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
     }
@@ -177,12 +196,14 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
         Some(p) => image::write_by_extension(p, &img, &header, exposure)?,
     }
     if let Some(path) = &args.stats {
-        let stats = RenderStats::new(
+        let mut stats = RenderStats::new(
             &counts,
             start.elapsed().as_secs_f64(),
             (width, height),
             nonfinite,
         );
+        stats.threads = threads;
+        stats.ambient = ambient::stats(&renderer, af.as_ref());
         let json = serde_json::to_string_pretty(&stats).expect("stats serialise");
         std::fs::write(path, json + "\n").map_err(|source| RenderError::Stats {
             path: path.display().to_string(),

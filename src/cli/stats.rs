@@ -29,6 +29,23 @@ pub struct RenderStats {
     pub height: u32,
     /// Pixels whose value was NaN or infinite, written as 0 (DESIGN.md §2).
     pub nonfinite_pixels: u64,
+    /// Threads that rendered.
+    pub threads: usize,
+    /// The ambient cache's work (zeros at `-ab 0`).
+    pub ambient: AmbientStats,
+}
+
+/// The ambient calculation's figures, as written under `"ambient"`.
+#[derive(Debug, Default, Serialize)]
+pub struct AmbientStats {
+    /// Records computed by this render (and appended to `-af`).
+    pub records_created: u64,
+    /// Valid records read from the `-af` file before rendering.
+    pub records_loaded: u64,
+    /// Ambient lookups answered from the cache.
+    pub lookups_hit: u64,
+    /// Ambient values computed (records, plus values not cached).
+    pub values_computed: u64,
 }
 
 impl RenderStats {
@@ -48,6 +65,8 @@ impl RenderStats {
             width: size.0,
             height: size.1,
             nonfinite_pixels: nonfinite,
+            threads: 1,
+            ambient: AmbientStats::default(),
         }
     }
 }

@@ -233,6 +233,23 @@ pub trait Tracer {
     /// A uniform number in [0, 1) for dimension `dim` of the current path
     /// (a pure function of pixel, sample, path and `dim`).
     fn random(&mut self, dim: u32) -> f64;
+
+    /// The indirect light at the hit of `ctx` over the hemisphere of
+    /// `normal` (which faces the side being lit), times `reflectance`
+    /// (Radiance's `multambient(aval, r, nrm)`). `n` tells apart the calls
+    /// of one hit (0: reflection, 1: diffuse transmission). The default is
+    /// the constant `-av`, which is what `-ab 0` gives.
+    fn ambient(
+        &mut self,
+        ctx: &ShadeContext,
+        env: &ShadeEnv,
+        normal: DVec3,
+        reflectance: Color,
+        n: u64,
+    ) -> Color {
+        let _ = (ctx, normal, n);
+        reflectance * env.opts.av
+    }
 }
 
 /// Spawns and traces a child ray (Radiance's `rayorigin()` + `rayvalue()`),

@@ -167,11 +167,12 @@ pub(super) fn shade_normal<T: Tracer>(
         if nd.rblt {
             c += nd.scolor;
         }
-        col += c * env.opts.av;
+        col += tracer.ambient(ctx, env, nd.pnorm, c, 0);
     }
     if nd.tdiff > FTINY {
+        // The other side's ambient, over the flipped normal (flipsurface).
         let t = if nd.tblt { nd.trans } else { nd.tdiff };
-        col += nd.mcolor * t * env.opts.av;
+        col += tracer.ambient(ctx, env, -nd.pnorm, nd.mcolor * t, 1);
     }
     col + crate::source::direct(ctx, col, env, tracer, |ldir, omega| {
         dirnorm(&nd, ldir, omega)

@@ -1,8 +1,16 @@
 //! The renderer proper: a loaded scene, its geometry, materials and light
 //! sources, and the primary rays of one frame (Radiance's rpict
 //! `pixvalue` and raytrace.c's `rayvalue`/`raytrans` wired to the BVH).
+//! The ambient calculation's side of the tracer is in `ambient.rs`, the
+//! multi-threaded frame in `threads.rs`.
+
+mod ambient;
+mod threads;
+
+pub use threads::render_frame_threads;
 
 use crate::accel::{Geometry, Hit};
+use crate::ambient::AmbientCalc;
 use crate::color::Color;
 use crate::material::{
     ray_value, shadow_transmission, MaterialTable, RayState, RayType, RenderOptions, ShadeEnv,
@@ -24,6 +32,9 @@ pub struct Renderer {
     /// Per surface: its modifier and the material that shades it.
     surface_mods: Vec<(Option<PrimIndex>, Option<PrimIndex>)>,
     pub opts: RenderOptions,
+    /// The ambient calculation and its cache under `-ab` above 0 (see
+    /// [`Renderer::set_ambient`]); `None` gives the constant `-av`.
+    pub ambient: Option<AmbientCalc>,
 }
 
 impl Renderer {
@@ -58,6 +69,7 @@ impl Renderer {
             sources,
             surface_mods,
             opts,
+            ambient: None,
         })
     }
 
@@ -100,6 +112,8 @@ impl Renderer {
             key,
             next_child: 0,
             tmax,
+            level: 0,
+            origin: None,
         };
         let c = t.trace(ray, None, &RayState::primary());
         if c.is_finite() {
@@ -120,10 +134,23 @@ struct BvhTracer<'a> {
     next_child: u64,
     /// Aft clipping distance of the view ray (`-va`); children are unclipped.
     tmax: f64,
+    /// The ambient level of the rays being traced (Radiance's `rdepth` of
+    /// `multambient`): 0 outside any hemisphere, a sample's level inside.
+    level: u32,
+    /// The hit whose hemisphere is being sampled, while it is.
+    origin: Option<ambient::SampleOrigin>,
 }
 
-impl Tracer for BvhTracer<'_> {
-    fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color {
+impl BvhTracer<'_> {
+    /// Traces `ray` with `key` for its own random numbers; the radiance
+    /// and the distance to the hit (infinite if none).
+    fn trace_keyed(
+        &mut self,
+        ray: &Ray,
+        leaving: Option<u32>,
+        state: &RayState,
+        key: RandomKey,
+    ) -> (Color, f64) {
         let r = self.renderer;
         count(|c| {
             let t = state.rtype;
@@ -138,14 +165,23 @@ impl Tracer for BvhTracer<'_> {
             }
         });
         let (saved, n) = (self.key, self.next_child);
-        self.key = saved.child(n);
+        self.key = key;
         self.next_child = 0;
         let tmax = std::mem::replace(&mut self.tmax, f64::INFINITY);
         let hit = r.intersect(ray, leaving, tmax);
         let env = r.env();
         let col = ray_value(self, &env, ray, state, hit, Color::ZERO);
         self.key = saved;
-        self.next_child = n + 1;
+        self.next_child = n;
+        (col, hit.map_or(f64::INFINITY, |h| h.t))
+    }
+}
+
+impl Tracer for BvhTracer<'_> {
+    fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color {
+        let key = self.key.child(self.next_child);
+        let (col, _) = self.trace_keyed(ray, leaving, state, key);
+        self.next_child += 1;
         col
     }
 
@@ -160,6 +196,17 @@ impl Tracer for BvhTracer<'_> {
 
     fn random(&mut self, dim: u32) -> f64 {
         self.key.get(dim)
+    }
+
+    fn ambient(
+        &mut self,
+        ctx: &crate::material::ShadeContext,
+        env: &ShadeEnv,
+        normal: glam::DVec3,
+        reflectance: Color,
+        n: u64,
+    ) -> Color {
+        self.multambient(ctx, env, normal, reflectance, n)
     }
 }
 
@@ -233,4 +280,11 @@ pub fn render_frame(
         counts,
         nonfinite,
     }
+}
+
+/// The frame component of the random keys of frame `frame` under
+/// `--seed seed`: every random number of a render changes with the seed,
+/// and seed 0 leaves the frame as it is (so unseeded renders are unchanged).
+pub fn seeded_frame(frame: u32, seed: u32) -> u32 {
+    frame.wrapping_add(seed.wrapping_mul(0x9e37_79b9))
 }
