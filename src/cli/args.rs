@@ -369,7 +369,10 @@ mod tests {
         let mut argv = s(&["render", "a.rad"]);
         argv.extend(a.rest);
         let r = RenderArgs::try_parse_from(&argv).unwrap();
-        assert_eq!((r.ab, r.aa, r.ar, r.ad, r.r#as, r.aw), (2, 0.1, 64, 512, 128, 0));
+        assert_eq!(
+            (r.ab, r.aa, r.ar, r.ad, r.r#as, r.aw),
+            (2, 0.1, 64, 512, 128, 0)
+        );
         assert_eq!(r.af.as_deref(), Some(std::path::Path::new("x.amb")));
     }
 }

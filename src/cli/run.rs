@@ -1,14 +1,16 @@
 //! One `render` run: load the scene, set up the view, render every scanbar
 //! with rpict's sampling, write the picture and the statistics.
 
+use super::ambient;
 use super::args::RenderArgs;
 use super::stats::{RenderStats, Reporter};
 use crate::color::Color;
 use crate::image;
 use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
-use super::ambient;
-use crate::render::{render_frame, render_frame_threads, seeded_frame, FrameRays, FrameResult, Renderer};
+use crate::render::{
+    render_frame, render_frame_threads, seeded_frame, FrameRays, FrameResult, Renderer,
+};
 use crate::scene::{self, LoadOptions};
 use crate::view::View;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

@@ -5,7 +5,7 @@
 //! reconciled when the group above hands its true bottom line down, so the
 //! sampled pixels are those of the sequential render.
 
-use super::{FrameResult, FrameRays};
+use super::{FrameRays, FrameResult};
 use crate::image::Image;
 use crate::pict::{self, BarsOutput, BaseLine, Memo, PictParams};
 use crate::raytrace::{take_counts, RayCounts};
