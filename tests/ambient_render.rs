@@ -147,3 +147,44 @@ fn threads_share_one_cache() {
     let m = (mean_luminance(&two.image), mean_luminance(&one.image));
     assert!((m.0 / m.1 - 1.0).abs() < 0.05, "{m:?}");
 }
+
+#[test]
+fn a_record_on_a_rotated_face_is_found_beside_itself() {
+    use glam::DVec3;
+    use radfarm::ambient::{AmbientCache, AmbientQuery};
+    // A box face of the Cornell room turned 18 degrees: its unit normal's
+    // dot with itself exceeds 1 by a rounding error, which once made the
+    // angle test's square root NaN and hid every record of the node.
+    let normal = DVec3::new(0.309_016_994_374_947_45, -0.951_056_516_295_153_6, 0.0);
+    assert!(normal.dot(normal) > 1.0);
+    let up = DVec3::new(
+        -0.204_627_727_597_232,
+        -0.066_487_579_091_722_52,
+        0.976_579_180_059_105_6,
+    );
+    let rec = AmbientRecord {
+        pos: DVec3::new(3.3, 2.73, 0.08),
+        normal,
+        up,
+        level: 0,
+        weight: 1.0,
+        radii: [0.49, 0.68],
+        value: DVec3::splat(0.09),
+        pos_gradient: [0.0; 2],
+        dir_gradient: [0.0; 2],
+        corral: 0,
+    };
+    let params = AmbientParams {
+        bounces: 1,
+        scene_size: 5.5,
+        ..AmbientParams::default()
+    };
+    let cache = AmbientCache::new(DVec3::ZERO, 5.5, params.acc());
+    assert!(cache.insert(rec));
+    let q = AmbientQuery::new(rec.pos + up * 0.01, normal, 0, 1.0);
+    let (v, w) = cache.lookup(&q, &params).expect("the record is found");
+    assert!(
+        (v - rec.value).abs().max_element() < 1e-12 && w > 0.9,
+        "{v} {w}"
+    );
+}

@@ -155,7 +155,9 @@ impl<F: FnMut(&Ray, f64) -> bool> Sum<'_, F> {
             if d <= 0.0 {
                 continue;
             }
-            let delta_r2 = 2.0 - 2.0 * d;
+            // Clamped: for unit normals a hair apart the dot can exceed 1,
+            // and the square root of the negative would poison the sum.
+            let delta_r2 = (2.0 - 2.0 * d).max(0.0);
             if delta_r2 >= maxangle * maxangle {
                 continue;
             }
