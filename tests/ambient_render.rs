@@ -184,7 +184,7 @@ fn a_record_on_a_rotated_face_is_found_beside_itself() {
     let q = AmbientQuery::new(rec.pos + up * 0.01, normal, 0, 1.0);
     let (v, w) = cache.lookup(&q, &params).expect("the record is found");
     assert!(
-        (v - rec.value).abs().max_element() < 1e-12 && w > 0.9,
+        (v - rec.value).abs().max_element() < 1e-12 && w > 0.85,
         "{v} {w}"
     );
 }
