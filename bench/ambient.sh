@@ -13,6 +13,7 @@
 # (d) threads: --threads 2 against --threads 1, wall time ratio.
 # rpict's -lw default is 1e-4 (rpict -defaults), radfarm's 1e-3: every run
 # here passes -lw 1e-4 to both. Times include loading (and oconv for rpict).
+# REUSE_REF=1 keeps the references of an earlier run (target/bench/ambient).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -30,8 +31,15 @@ scenes=(cornell:front conference:overview)
 now() { date +%s.%N; }
 # fig FILE KEY: a figure of a `render compare` output.
 fig() { awk -v k="$2" '$1 == k { print $2 }' "$1"; }
-# cmp TEST REF OUT: compare after reduction to 128x128.
-cmp() { "$render" compare "$1" "$2" --reduce 128 > "$3"; }
+# cmp TEST REF OUT: compare after box reduction to 128x128 (pfilt first
+# halves a 256x256 test picture to the reference's size).
+cmp() {
+  local t=$1
+  if [ "$(getinfo -d < "$1" | awk '{print $2, $4}')" != "$(getinfo -d < "$2" | awk '{print $2, $4}')" ]; then
+    t=${1%.hdr}-half.hdr; pfilt -1 -x /2 -y /2 "$1" > "$t"
+  fi
+  "$render" compare "$t" "$2" --reduce 128 > "$3"
+}
 # ours SCENE VIEW OUT.hdr OPTIONS...: radfarm, prints the wall time.
 ours() {
   local scene=$1 view=$2 out=$3; shift 3
@@ -55,6 +63,14 @@ echo "(a) references: $REF -x 128 -y 128 -ps 1 (radfarm halves on 2 threads)"
 printf '%-11s %-28s %9s %9s %8s\n' scene comparison mean_rel rel_rmse time_s
 for spec in "${scenes[@]}"; do
   scene=${spec%%:*}; view=${spec##*:}
+  if [ "${REUSE_REF:-0}" = 1 ] && [ -f "$work/$scene-refrpict.txt" ]; then
+    for c in halves:"half seed 1 vs half seed 2" refrpict:"rpict ref vs radfarm ref"; do
+      f=$work/$scene-${c%%:*}.txt
+      printf '%-11s %-28s %9s %9s %8s\n' "$scene" "${c#*:}" "$(fig "$f" mean_rel_error)" \
+        "$(fig "$f" rel_rmse)" "(reused)"
+    done
+    continue
+  fi
   t1=$(ours "$scene" "$view" "$work/$scene-ref1.hdr" $REF -x 128 -y 128 -ps 1 --seed 1 --threads 2)
   t2=$(ours "$scene" "$view" "$work/$scene-ref2.hdr" $REF -x 128 -y 128 -ps 1 --seed 2 --threads 2)
   pcomb -s .5 "$work/$scene-ref1.hdr" -s .5 "$work/$scene-ref2.hdr" > "$work/$scene-ref.hdr"
