@@ -42,7 +42,7 @@ for i in 1 2 3; do
   (cd "$dir" && oconv conference.rad > "$work/speed.oct" && rpict $det -vf overview.vf -x 512 -y 512 "$work/speed.oct" > "$work/speed-rpict.hdr")
   e=$(date +%s.%N); t_rpict+=("$(echo "$e - $s" | bc -l)")
   s=$(date +%s.%N)
-  "$render" "$dir/conference.rad" $det -vf "$dir/overview.vf" -x 512 -y 512 -o "$work/speed-radfarm.hdr" --stats "$work/speed.json"
+  "$render" "$dir/conference.rad" $det -vf "$dir/overview.vf" -x 512 -y 512 --threads 1 -o "$work/speed-radfarm.hdr" --stats "$work/speed.json"
   e=$(date +%s.%N); t_ours+=("$(echo "$e - $s" | bc -l)")
 done
 med() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
