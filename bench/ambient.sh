@@ -2,14 +2,15 @@
 # The ambient calculation against Radiance's rpict (issue 4):
 #   bench/ambient.sh            # prints four tables
 # (a) a reference per room (Cornell, conference): radfarm at far higher
-#     quality than any tested setting ($REF), 128x128 -ps 1, as two halves
+#     quality than any tested setting ($REF), 256x256 -ps 1, as two halves
 #     with different --seed (their difference is the reference's noise),
 #     averaged with pcomb; and rpict at the same settings against it.
 # (b) speed against error: three settings from draft to high, radfarm
 #     --threads 1 and rpict, 256x256 compared after reduction to 128x128
 #     with the reference (mean relative error and relative RMSE of luminance).
 # (c) the cache pays: conference at -ab 2, rays with the cache vs -aa 0 at
-#     the same -ad, with both errors.
+#     the same -ad, with both errors (256x256 -ps 1).
+# Every comparison is after box reduction to 128x128.
 # (d) threads: --threads 2 against --threads 1, wall time ratio.
 # rpict's -lw default is 1e-4 (rpict -defaults), radfarm's 1e-3: every run
 # here passes -lw 1e-4 to both. Times include loading (and oconv for rpict).
@@ -31,15 +32,8 @@ scenes=(cornell:front conference:overview)
 now() { date +%s.%N; }
 # fig FILE KEY: a figure of a `render compare` output.
 fig() { awk -v k="$2" '$1 == k { print $2 }' "$1"; }
-# cmp TEST REF OUT: compare after box reduction to 128x128 (pfilt first
-# halves a 256x256 test picture to the reference's size).
-cmp() {
-  local t=$1
-  if [ "$(getinfo -d < "$1" | awk '{print $2, $4}')" != "$(getinfo -d < "$2" | awk '{print $2, $4}')" ]; then
-    t=${1%.hdr}-half.hdr; pfilt -1 -x /2 -y /2 "$1" > "$t"
-  fi
-  "$render" compare "$t" "$2" --reduce 128 > "$3"
-}
+# cmp TEST REF OUT: compare after box reduction to 128x128.
+cmp() { "$render" compare "$1" "$2" --reduce 128 > "$3"; }
 # ours SCENE VIEW OUT.hdr OPTIONS...: radfarm, prints the wall time.
 ours() {
   local scene=$1 view=$2 out=$3; shift 3
@@ -59,7 +53,7 @@ theirs() {
 }
 rays() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['rays'][sys.argv[2]])" "$1" "$2"; }
 
-echo "(a) references: $REF -x 128 -y 128 -ps 1 (radfarm halves on 2 threads)"
+echo "(a) references: $REF -x 256 -y 256 -ps 1 (radfarm halves on 2 threads)"
 printf '%-11s %-28s %9s %9s %8s\n' scene comparison mean_rel rel_rmse time_s
 for spec in "${scenes[@]}"; do
   scene=${spec%%:*}; view=${spec##*:}
@@ -71,10 +65,10 @@ for spec in "${scenes[@]}"; do
     done
     continue
   fi
-  t1=$(ours "$scene" "$view" "$work/$scene-ref1.hdr" $REF -x 128 -y 128 -ps 1 --seed 1 --threads 2)
-  t2=$(ours "$scene" "$view" "$work/$scene-ref2.hdr" $REF -x 128 -y 128 -ps 1 --seed 2 --threads 2)
+  t1=$(ours "$scene" "$view" "$work/$scene-ref1.hdr" $REF -x 256 -y 256 -ps 1 --seed 1 --threads 2)
+  t2=$(ours "$scene" "$view" "$work/$scene-ref2.hdr" $REF -x 256 -y 256 -ps 1 --seed 2 --threads 2)
   pcomb -s .5 "$work/$scene-ref1.hdr" -s .5 "$work/$scene-ref2.hdr" > "$work/$scene-ref.hdr"
-  tr=$(theirs "$scene" "$view" "$work/$scene-ref-rpict.hdr" $REF -x 128 -y 128 -ps 1)
+  tr=$(theirs "$scene" "$view" "$work/$scene-ref-rpict.hdr" $REF -x 256 -y 256 -ps 1)
   cmp "$work/$scene-ref1.hdr" "$work/$scene-ref2.hdr" "$work/$scene-halves.txt"
   cmp "$work/$scene-ref-rpict.hdr" "$work/$scene-ref.hdr" "$work/$scene-refrpict.txt"
   printf '%-11s %-28s %9s %9s %8.1f\n' "$scene" "half seed 1 vs half seed 2" \
@@ -104,10 +98,10 @@ for spec in "${scenes[@]}"; do
 done
 
 echo
-echo "(c) the cache pays: conference, -ab 2 -ad 32 -as 8, 128x128 -ps 1, single thread"
+echo "(c) the cache pays: conference, -ab 2 -ad 32 -as 8, 256x256 -ps 1, single thread"
 printf '%-22s %12s %12s %8s %9s %9s\n' run rays_total rays_ambient time_s mean_rel rel_rmse
 for aa in .2 0; do
-  t=$(ours conference overview "$work/cache-aa$aa.hdr" -ab 2 -ad 32 -as 8 -aa $aa -x 128 -y 128 -ps 1 --threads 1)
+  t=$(ours conference overview "$work/cache-aa$aa.hdr" -ab 2 -ad 32 -as 8 -aa $aa -x 256 -y 256 -ps 1 --threads 1)
   cmp "$work/cache-aa$aa.hdr" "$work/conference-ref.hdr" "$work/cache-aa$aa.txt"
   printf '%-22s %12s %12s %8.2f %9s %9s\n' "-aa $aa" "$(rays "$work/cache-aa$aa.json" total)" \
     "$(rays "$work/cache-aa$aa.json" ambient)" "$t" \
