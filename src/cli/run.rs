@@ -1,6 +1,7 @@
 //! One `render` run: load the scene, set up the view, render every scanbar
 //! with rpict's sampling, write the picture and the statistics.
 
+use super::ambient;
 use super::args::RenderArgs;
 use super::distributed::render_farm;
 use super::output;
@@ -12,7 +13,7 @@ use crate::image::Image;
 use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
 use crate::raytrace::RayCounts;
-use crate::render::{render_frame, FrameRays, Renderer};
+use crate::render::{render_frame, render_frame_threads, seeded_frame, FrameRays, Renderer};
 use crate::scene::{self, LoadOptions};
 use crate::view::View;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -29,6 +30,8 @@ pub enum RenderError {
     View(#[from] crate::view::ViewError),
     #[error("{0}")]
     Image(#[from] crate::image::ImageError),
+    #[error("{0}")]
+    Ambient(#[from] crate::ambient::AmbientError),
     #[error("{0}")]
     Usage(String),
     #[error("cannot write statistics to \"{path}\": {source}")]
@@ -62,12 +65,6 @@ fn render_options(args: &RenderArgs) -> Result<RenderOptions, RenderError> {
         return Err(RenderError::Usage(format!(
             "-dr {} is not supported: mirrors are not virtual light sources yet",
             args.dr
-        )));
-    }
-    if args.ab != 0 {
-        return Err(RenderError::Usage(format!(
-            "-ab {} is not supported yet: indirect light is the constant -av (use -ab 0)",
-            args.ab
         )));
     }
     for (name, v) in [("-dj", args.dj), ("-dc", args.dc)] {
@@ -146,8 +143,13 @@ fn frame_views(args: &RenderArgs, base: &View) -> Result<Vec<View>, RenderError>
     Ok(views)
 }
 
-/// Runs one render as the arguments say.
-pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError> {
+/// Runs one render as the arguments say; `view_args` and `ambient_list`
+/// are the view and ambient list options in the order given.
+pub fn render(
+    args: &RenderArgs,
+    view_args: &[String],
+    ambient_list: &[String],
+) -> Result<(), RenderError> {
     let start = Instant::now();
     let exposure = args
         .exposure
@@ -166,7 +168,15 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
     for w in &loaded.warnings {
         eprintln!("render: warning: {w}");
     }
-    let renderer = Arc::new(Renderer::new(loaded.scene, render_options(args)?)?);
+    let mut renderer = Renderer::new(loaded.scene, render_options(args)?)?;
+    let scene_name = args
+        .scenes
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let af = ambient::setup(&mut renderer, args, ambient_list, &scene_name)?;
+    let renderer = Arc::new(renderer);
     let (width, height) = view.fit_resolution(args.xres, args.yres, args.pixel_aspect);
     if width == 0 || height == 0 {
         return Err(RenderError::Usage(format!(
@@ -189,6 +199,9 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
     } else {
         sequential(args, &renderer, &views, params)?
     };
+    if let Some(af) = &af {
+        af.finish()?;
+    }
     if nonfinite > 0 {
         eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
     }
@@ -211,6 +224,8 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
             stats.estimate_rays = estimate;
         }
         stats.frames = images.len();
+        stats.threads = threads(args);
+        stats.ambient = ambient::stats(&renderer, af.as_ref());
         let json = serde_json::to_string_pretty(&stats).expect("stats serialise");
         std::fs::write(path, json + "\n").map_err(|source| RenderError::Stats {
             path: path.display().to_string(),
@@ -220,7 +235,15 @@ pub fn render(args: &RenderArgs, view_args: &[String]) -> Result<(), RenderError
     Ok(())
 }
 
-/// Renders every frame on this thread, with a progress bar and -t reports.
+/// Threads for a sequential render: `--threads`, or every core.
+fn threads(args: &RenderArgs) -> usize {
+    args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    })
+}
+
+/// Renders every frame (on `--threads` threads), with a progress bar and
+/// -t reports when on one thread.
 fn sequential(
     args: &RenderArgs,
     renderer: &Arc<Renderer>,
@@ -238,7 +261,7 @@ fn sequential(
             width: params.width,
             height: params.height,
             jitter: args.pj,
-            frame: frame as u32,
+            frame: seeded_frame(frame as u32, args.seed),
         };
         let before = counts;
         let total = (bars * views.len()) as f64;
@@ -263,6 +286,7 @@ fn sequential(
                 })?;
                 f
             }
+            _ if threads(args) > 1 => render_frame_threads(&rays, &params, threads(args)),
             _ => render_frame(&rays, &params, progress),
         };
         counts.merge(&f.counts);

@@ -36,6 +36,23 @@ pub struct RenderStats {
     /// The actor system's statistics, per client, for `--strategy` renders.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub farm: Option<radfarm_actors::JobStats>,
+    /// Threads that rendered.
+    pub threads: usize,
+    /// The ambient cache's work (zeros at `-ab 0`).
+    pub ambient: AmbientStats,
+}
+
+/// The ambient calculation's figures, as written under `"ambient"`.
+#[derive(Debug, Default, Serialize)]
+pub struct AmbientStats {
+    /// Records computed by this render (and appended to `-af`).
+    pub records_created: u64,
+    /// Valid records read from the `-af` file before rendering.
+    pub records_loaded: u64,
+    /// Ambient lookups answered from the cache.
+    pub lookups_hit: u64,
+    /// Ambient values computed (records, plus values not cached).
+    pub values_computed: u64,
 }
 
 impl RenderStats {
@@ -58,6 +75,8 @@ impl RenderStats {
             frames: 1,
             estimate_rays: 0,
             farm: None,
+            threads: 1,
+            ambient: AmbientStats::default(),
         }
     }
 }
