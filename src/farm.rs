@@ -7,6 +7,7 @@
 //! with the same `pict` code the sequential render uses. Coordinates: the
 //! actors count rows from the top, `pict` counts rpict's y from the bottom.
 
+use crate::ambient::AmbientRecord;
 use crate::color::Color;
 use crate::pict::{self, BarsOutput, BaseLine, Memo, PictParams};
 use crate::random::RandomKey;
@@ -82,6 +83,8 @@ pub struct FarmRenderer {
     totals: Mutex<RayCounts>,
     /// Rays traced for `static`'s cost estimate (not part of the picture).
     estimate: Mutex<RayCounts>,
+    /// Ambient records this client made and has not yet handed out.
+    outbox: Arc<Mutex<Vec<AmbientRecord>>>,
 }
 
 impl FarmRenderer {
@@ -94,6 +97,26 @@ impl FarmRenderer {
             pending: Mutex::new(HashMap::new()),
             totals: Mutex::new(RayCounts::default()),
             estimate: Mutex::new(RayCounts::default()),
+            outbox: Arc::new(Mutex::new(Vec::new())),
+        }
+    }
+
+    /// Hands every ambient record this client's cache makes to the other
+    /// clients (the paper's ambient broadcast). Replaces any other
+    /// subscriber of the cache.
+    pub fn share_ambient(&self) {
+        if let Some(calc) = &self.renderer.ambient {
+            let outbox = Arc::clone(&self.outbox);
+            calc.cache
+                .set_subscriber(move |r| outbox.lock().unwrap_or_else(|e| e.into_inner()).push(*r));
+        }
+    }
+
+    /// Sends the records made since the last piece through the piece's io.
+    fn flush_ambient(&self, io: &mut dyn PieceIo<AmbientRecord>) {
+        let records = std::mem::take(&mut *self.outbox.lock().unwrap_or_else(|e| e.into_inner()));
+        if !records.is_empty() {
+            io.publish_ambient(records);
         }
     }
 
@@ -155,7 +178,7 @@ impl FarmRenderer {
         &self,
         piece: &Piece,
         out: &BarsOutput,
-        io: &mut dyn PieceIo<()>,
+        io: &mut dyn PieceIo<AmbientRecord>,
     ) -> Result<PixelBlock, String> {
         if piece.boundary_below().is_some() {
             let data = rmp_serde::to_vec(&out.bottom).map_err(|e| e.to_string())?;
@@ -184,9 +207,13 @@ fn decode_line(piece: &Piece, line: &SharedLine) -> Result<BaseLine, PieceError>
 }
 
 impl PieceRenderer for FarmRenderer {
-    type Ambient = ();
+    type Ambient = AmbientRecord;
 
-    fn render(&self, piece: &Piece, io: &mut dyn PieceIo<()>) -> Result<PieceOutput, PieceError> {
+    fn render(
+        &self,
+        piece: &Piece,
+        io: &mut dyn PieceIo<AmbientRecord>,
+    ) -> Result<PieceOutput, PieceError> {
         let _ = take_counts();
         let rays = self.rays(piece.frame).map_err(|e| fail(piece, e))?;
         let mut memo = Memo::new();
@@ -208,6 +235,7 @@ impl PieceRenderer for FarmRenderer {
                         out.pixels.get((row * width + (x - r.x0)) as usize).copied()
                     })
                     .map_err(|e| fail(piece, e))?;
+                self.flush_ambient(io);
                 Ok(PieceOutput {
                     pixels,
                     counters: self.counters(),
@@ -237,6 +265,7 @@ impl PieceRenderer for FarmRenderer {
                         boundary,
                         memo: Blob(Vec::new()),
                     });
+                    self.flush_ambient(io);
                     return Ok(PieceOutput {
                         pixels,
                         counters: self.counters(),
@@ -246,6 +275,7 @@ impl PieceRenderer for FarmRenderer {
                 let pixels = self
                     .bars_output(piece, &out, io)
                     .map_err(|e| fail(piece, e))?;
+                self.flush_ambient(io);
                 Ok(PieceOutput {
                     pixels,
                     counters: self.counters(),
@@ -260,7 +290,7 @@ impl PieceRenderer for FarmRenderer {
         piece: &Piece,
         line: &SharedLine,
         _output: PieceOutput,
-        io: &mut dyn PieceIo<()>,
+        io: &mut dyn PieceIo<AmbientRecord>,
     ) -> Result<PieceOutput, PieceError> {
         let _ = take_counts();
         let above = decode_line(piece, line)?;
@@ -277,6 +307,7 @@ impl PieceRenderer for FarmRenderer {
             .map_err(|e| fail(piece, e))?;
         let mut counters = self.counters();
         counters.reconciled_pixels = rec.added;
+        self.flush_ambient(io);
         Ok(PieceOutput {
             pixels,
             counters,
@@ -320,5 +351,12 @@ impl PieceRenderer for FarmRenderer {
             .collect()
     }
 
-    fn add_ambient(&self, _records: &[()]) {}
+    fn add_ambient(&self, records: &[AmbientRecord]) {
+        if let Some(calc) = &self.renderer.ambient {
+            for r in records {
+                // Validated on insertion; records from elsewhere are not re-published.
+                calc.cache.insert(*r);
+            }
+        }
+    }
 }

@@ -23,6 +23,7 @@ fn farm(strategy: Strategy, clients: u32) -> FarmArgs {
         estimate_rays: 5,
         estimate_by: EstimateBy::Intersections,
         balance: Switch::On,
+        ambient_share: Switch::On,
     }
 }
 
@@ -53,7 +54,7 @@ fn static_and_scanbar_reproduce_the_sequential_render() {
         for clients in [1, 2, 4] {
             let out = render_farm(
                 &farm(strategy, clients),
-                r.clone(),
+                vec![r.clone()],
                 vec![v.clone()],
                 params,
                 0.67,
@@ -101,7 +102,7 @@ fn windows_cover_the_picture_and_stay_close_to_it() {
     let seq = render_frame(&rays, &params, |_, _, _| {});
     let out = render_farm(
         &farm(Strategy::Window, 2),
-        r.clone(),
+        vec![r.clone()],
         vec![v.clone()],
         params,
         0.67,

@@ -69,6 +69,9 @@ pub struct FarmArgs {
     /// `static` load balancing: an idle client takes half the busiest one's bars.
     #[arg(long, value_enum, default_value = "on", value_name = "on|off")]
     pub balance: super::args::Switch,
+    /// Share ambient values between clients (each client has its own cache).
+    #[arg(long, value_enum, default_value = "on", value_name = "on|off")]
+    pub ambient_share: super::args::Switch,
 }
 
 /// Frames rendered by the actor system, and the job's statistics.
@@ -81,10 +84,12 @@ pub struct FarmResult {
     pub estimate: crate::raytrace::RayCounts,
 }
 
-/// Renders one frame per view with the chosen strategy.
+/// Renders one frame per view with the chosen strategy; `renderers` holds
+/// one renderer per client (each with its own ambient cache), or one that
+/// every client shares.
 pub fn render_farm(
     farm: &FarmArgs,
-    renderer: Arc<Renderer>,
+    renderers: Vec<Arc<Renderer>>,
     views: Vec<View>,
     params: PictParams,
     jitter: f64,
@@ -94,15 +99,16 @@ pub fn render_farm(
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get() as u32);
     let threads = farm.client_threads.unwrap_or((cores / clients).max(1));
     let frames = views.len() as u32;
-    let make = || {
-        Arc::new(FarmRenderer::new(
-            renderer.clone(),
-            views.clone(),
-            params,
-            jitter,
-        ))
-    };
-    let renderers: Vec<Arc<FarmRenderer>> = (0..clients).map(|_| make()).collect();
+    let renderers: Vec<Arc<FarmRenderer>> = (0..clients as usize)
+        .map(|i| {
+            let r = renderers[i.min(renderers.len() - 1)].clone();
+            let f = FarmRenderer::new(r, views.clone(), params, jitter);
+            if clients > 1 && renderers.len() > 1 && farm.ambient_share.on() {
+                f.share_ambient();
+            }
+            Arc::new(f)
+        })
+        .collect();
     let bars = actor_bars(&params);
     let order = match farm.order {
         Order::Backward => WindowOrder::Backward,

@@ -192,7 +192,8 @@ pub fn render(
 
     let mut farm_stats = None;
     let (images, counts, nonfinite) = if args.farm.strategy.is_some() {
-        let r = render_farm(&args.farm, renderer.clone(), views.clone(), params, args.pj)
+        let replicas = client_renderers(args, ambient_list, &renderer)?;
+        let r = render_farm(&args.farm, replicas, views.clone(), params, args.pj)
             .map_err(RenderError::Usage)?;
         farm_stats = Some((r.stats, r.estimate.total()));
         (r.frames, r.counts, 0)
@@ -233,6 +234,30 @@ pub fn render(
         })?;
     }
     Ok(())
+}
+
+/// One renderer per local client, each with its own ambient cache, when
+/// there is a cache to replicate; else the one renderer, shared.
+fn client_renderers(
+    args: &RenderArgs,
+    ambient_list: &[String],
+    first: &Arc<Renderer>,
+) -> Result<Vec<Arc<Renderer>>, RenderError> {
+    if args.farm.clients <= 1 || first.ambient.is_none() {
+        return Ok(vec![first.clone()]);
+    }
+    if args.af.is_some() {
+        return Err(RenderError::Usage(
+            "-af with --clients above 1 is not supported yet: each client has its own cache".into(),
+        ));
+    }
+    let mut all = vec![first.clone()];
+    for _ in 1..args.farm.clients {
+        let mut r = Renderer::new(first.scene.clone(), first.opts.clone())?;
+        r.set_ambient(ambient::params(args, ambient_list)?);
+        all.push(Arc::new(r));
+    }
+    Ok(all)
 }
 
 /// Threads for a sequential render: `--threads`, or every core.
