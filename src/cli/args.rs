@@ -306,7 +306,8 @@ pub struct RenderArgs {
     pub aw: u32,
 
     /// rpict -af: ambient file; its values (Radiance's format, ours or
-    /// rpict's) are loaded before rendering and new ones appended.
+    /// rpict's) are loaded before rendering and new ones appended (with
+    /// -ab above 0; a truncated last record is dropped with a warning).
     #[arg(long = "af", value_name = "FILE")]
     pub af: Option<PathBuf>,
 
