@@ -9,6 +9,20 @@ pub struct Ray {
     pub dir: DVec3,
 }
 
+/// A unit vector perpendicular to `n` (Radiance's `getperpendicular`, in
+/// its deterministic form): `n` crossed with the axis it is least along.
+pub fn perpendicular(n: DVec3) -> DVec3 {
+    let a = n.abs();
+    let axis = if a.x <= a.y && a.x <= a.z {
+        DVec3::X
+    } else if a.y <= a.z {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    };
+    n.cross(axis).normalize()
+}
+
 impl Ray {
     #[inline]
     pub fn new(org: DVec3, dir: DVec3) -> Self {

@@ -6,6 +6,7 @@
 use super::{child, transfer, Material, ShadeContext, ShadeEnv, ShadowPass, Tracer, FTINY};
 use super::{RayState, RayType};
 use crate::color::Color;
+use crate::raytrace::perpendicular;
 use crate::raytrace::Ray;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -225,20 +226,6 @@ fn dirnorm(nd: &NormDat, ldir: DVec3, omega: f64) -> Color {
         }
     }
     c
-}
-
-/// A unit vector perpendicular to `n` (Radiance's `getperpendicular`,
-/// deterministic form).
-fn perpendicular(n: DVec3) -> DVec3 {
-    let a = n.abs();
-    let axis = if a.x <= a.y && a.x <= a.z {
-        DVec3::X
-    } else if a.y <= a.z {
-        DVec3::Y
-    } else {
-        DVec3::Z
-    };
-    n.cross(axis).normalize()
 }
 
 /// How many specular samples to take and the child's state and coefficient.

@@ -303,7 +303,7 @@ fn sphere_sample(
     let t = rand(dim) * one_minus_cos_b;
     let (cos_p, sin_p) = (1.0 - t, (t * (2.0 - t)).max(0.0).sqrt());
     let phi = 2.0 * std::f64::consts::PI * rand(dim + 1);
-    let u = super::shape::perpendicular(axis);
+    let u = crate::raytrace::perpendicular(axis);
     let w = axis.cross(u);
     let dir = axis * cos_p + (u * phi.cos() + w * phi.sin()) * sin_p;
     Some((SourceSample { dir, dom }, d))

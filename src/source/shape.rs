@@ -5,6 +5,7 @@
 
 use super::{LightSource, SourceShape, Spot};
 use crate::material::Material;
+use crate::raytrace::perpendicular;
 use crate::scene::{PrimIndex, SceneDescription, SceneError, SceneErrorKind};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -21,19 +22,6 @@ fn bad(scene: &SceneDescription, prim: PrimIndex, reason: &str) -> SceneError {
             reason: reason.to_string(),
         },
     )
-}
-
-/// Radiance's `getperpendicular` (deterministic): a unit vector normal to `n`.
-pub(super) fn perpendicular(n: DVec3) -> DVec3 {
-    let a = n.abs();
-    let axis = if a.x <= a.y && a.x <= a.z {
-        DVec3::X
-    } else if a.y <= a.z {
-        DVec3::Y
-    } else {
-        DVec3::Z
-    };
-    n.cross(axis).normalize()
 }
 
 /// Radiance's `setflatss`: a square of area `ss2` about the normal.
