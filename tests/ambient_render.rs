@@ -51,7 +51,7 @@ fn render(r: &Renderer, size: u32, seed: u32, threads: usize) -> FrameResult {
     if threads == 1 {
         render_frame(&rays, &params, |_, _, _| {})
     } else {
-        render_frame_threads(&rays, &params, threads)
+        render_frame_threads(&rays, &params, threads, &Default::default(), |_| {})
     }
 }
 

@@ -13,11 +13,14 @@ use crate::image::Image;
 use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
 use crate::raytrace::RayCounts;
-use crate::render::{render_frame, render_frame_threads, seeded_frame, FrameRays, Renderer};
+use crate::render::{
+    render_frame, render_frame_threads, seeded_frame, FrameProgress, FrameRays, Renderer,
+};
 use crate::scene::{self, LoadOptions};
 use crate::view::View;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::sync::atomic::Ordering;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -311,7 +314,15 @@ fn sequential(
                 })?;
                 f
             }
-            _ if threads(args) > 1 => render_frame_threads(&rays, &params, threads(args)),
+            _ if threads(args) > 1 => {
+                let shared = FrameProgress::default();
+                render_frame_threads(&rays, &params, threads(args), &shared, |p| {
+                    let done = frame * bars + p.bars_done.load(Ordering::Relaxed);
+                    pb.set_position(done as u64);
+                    let rays = before.total() + p.rays.load(Ordering::Relaxed);
+                    reporter.maybe_report_total(rays, done as f64 / total);
+                })
+            }
             _ => render_frame(&rays, &params, progress),
         };
         counts.merge(&f.counts);

@@ -120,6 +120,24 @@ impl Reporter {
         }
     }
 
+    /// As [`Reporter::maybe_report`] when only the total is known (several
+    /// threads are rendering).
+    pub fn maybe_report_total(&mut self, rays: u64, fraction_done: f64) {
+        if self.interval <= 0.0 {
+            return;
+        }
+        let now = self.start.elapsed().as_secs_f64();
+        if now - self.last >= self.interval {
+            self.last = now;
+            eprintln!(
+                "render: {rays} rays, {:.2}% after {:.3}u {:.4}r hours",
+                100.0 * fraction_done,
+                process_cpu_seconds() / 3600.0,
+                now / 3600.0
+            );
+        }
+    }
+
     /// The final report, printed when reporting is on.
     pub fn finish(&self, rays: &RayCounts) {
         if self.interval > 0.0 {

@@ -8,7 +8,7 @@
 mod ambient;
 mod threads;
 
-pub use threads::render_frame_threads;
+pub use threads::{render_frame_threads, FrameProgress};
 
 use crate::accel::{Geometry, Hit};
 use crate::ambient::AmbientCalc;
