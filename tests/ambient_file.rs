@@ -2,6 +2,9 @@
 //! against Radiance's own `lookamb` and `rtrace -af` (when ../shared with
 //! the radiance-peer tool is present; otherwise those tests are skipped).
 
+mod common;
+use common::radiance_bin as peer_bin;
+
 use glam::DVec3;
 use radfarm::ambient::{
     read_ambient_file, write_ambient_file, AmbientError, AmbientParams, AmbientRecord,
@@ -9,22 +12,6 @@ use radfarm::ambient::{
 use radfarm::random::RandomKey;
 use std::path::PathBuf;
 use std::process::Command;
-
-fn peer_bin() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} not found", tool.display());
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    let out = Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .expect("run radiance-peer");
-    assert!(out.status.success(), "radiance-peer failed: {out:?}");
-    Some(dir.join("bin"))
-}
 
 /// Varied valid records: every field different, values over many scales.
 fn records(n: u32) -> Vec<AmbientRecord> {

@@ -3,6 +3,8 @@
 //! polygons), against the closed-form answer and against Radiance's
 //! `rtrace -I -ab 1` (when ../shared is present).
 
+mod common;
+
 use glam::DVec3;
 use radfarm::accel::Geometry;
 use radfarm::ambient::{
@@ -13,7 +15,6 @@ use radfarm::color::Color;
 use radfarm::random::RandomKey;
 use radfarm::scene::{parse_str, LoadOptions, SceneDescription};
 use std::f64::consts::PI;
-use std::path::PathBuf;
 use std::process::Command;
 
 /// A 2 x 2 glow panel (radiance 3, not a light source) 2 above a black
@@ -143,19 +144,10 @@ fn half_hidden_panel_matches_the_closed_form() {
 
 #[test]
 fn agrees_with_rtrace() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} not found", tool.display());
+    let Some(bin) = common::radiance_bin() else {
         return;
-    }
-    let dir = root.join("target/radiance");
-    assert!(Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .unwrap()
-        .status
-        .success());
+    };
+    let dir = bin.parent().unwrap().to_path_buf();
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("panel.rad"), SCENE).unwrap();
     let oct = Command::new(dir.join("bin/oconv"))
@@ -224,19 +216,8 @@ fn agrees_with_rtrace() {
 /// Runs rtrace on the panel scene with `args`, one line of input per point;
 /// returns the first colour component of each output line.
 fn rtrace(args: &[&str], points: &[DVec3]) -> Option<Vec<f64>> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} not found", tool.display());
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    assert!(Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .unwrap()
-        .status
-        .success());
+    let bin = common::radiance_bin()?;
+    let dir = bin.parent().unwrap().to_path_buf();
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("panel.rad"), SCENE).unwrap();
     let oct = Command::new(dir.join("bin/oconv"))

@@ -2,29 +2,13 @@
 //! lines) and `pvalue` (same pixel values). Runs when ../shared is present,
 //! as in CI; otherwise says it is skipped.
 
-use std::path::PathBuf;
+mod common;
+use common::radiance_bin as peer_bin;
+
 use std::process::Command;
 
 use radfarm::image::rgbe::{from_rgbe, to_rgbe};
 use radfarm::image::{write_by_extension, Image};
-
-/// Installs Radiance's programs with ../shared/tools/radiance-peer and
-/// returns their directory, or `None` when ../shared is absent.
-fn peer_bin() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} not found", tool.display());
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    let out = Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .expect("run radiance-peer");
-    assert!(out.status.success(), "radiance-peer failed: {out:?}");
-    Some(dir.join("bin"))
-}
 
 /// A picture with runs, gradients, black, tiny and huge values; `width`
 /// below 8 forces flat scanlines.

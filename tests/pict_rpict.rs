@@ -8,9 +8,12 @@
 //! Needs Radiance's programs: `../shared/tools/radiance-peer` installs them
 //! into `target/radiance`; without `../shared` the test says it is skipped.
 
+mod common;
+use common::radiance_bin;
+
 use radfarm::color::Color;
 use radfarm::pict::{render_image, scanbars, PictParams, PixelSource};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 const SCENE: &str = "
@@ -28,23 +31,6 @@ white sphere dot2 0 0 4  -5 11 -4 0.03
 const VIEW: [&str; 12] = [
     "-vtv", "-vp", "0", "0", "0", "-vd", "0", "1", "0", "-vh", "60", "-vv",
 ];
-
-/// The directory with Radiance's programs, installed on first use.
-fn radiance_bin() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    let status = Command::new(&tool)
-        .arg(&dir)
-        .stdout(Stdio::null())
-        .status()
-        .expect("run radiance-peer");
-    assert!(status.success(), "radiance-peer failed");
-    Some(dir.join("bin"))
-}
 
 fn run(bin: &Path, prog: &str, args: &[&str], input: Option<&[u8]>) -> (Vec<u8>, String) {
     let lib = bin.parent().unwrap().join("lib");

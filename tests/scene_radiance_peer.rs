@@ -3,26 +3,11 @@
 //! coordinates to the 12 digits Radiance prints). Needs ../shared (the
 //! radiance-peer installer); without it the test says so and returns.
 
-use radfarm::scene::{parse_str, LoadOptions, SceneDescription};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::radiance_bin;
 
-/// Install (once) and locate Radiance's bin directory, or `None` to skip.
-fn radiance_bin() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("../shared absent: skipping the comparison with Radiance's xform and genbox");
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    let status = Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .expect("run radiance-peer");
-    assert!(status.status.success(), "radiance-peer failed: {status:?}");
-    Some(dir.join("bin"))
-}
+use radfarm::scene::{parse_str, LoadOptions, SceneDescription};
+use std::path::Path;
 
 const MATS: &str = "void plastic m 0 0 5 .5 .5 .5 0 0\nvoid plastic n 0 0 5 .2 .2 .2 0 0\n";
 

@@ -2,29 +2,14 @@
 //! corners, edge midpoints and centre of the view (runs when ../shared is
 //! present, as in CI; otherwise says it is skipped).
 
+mod common;
+use common::radiance_bin as peer_bin;
+
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 
 use radfarm::view::View;
-
-/// Installs Radiance's programs with ../shared/tools/radiance-peer and
-/// returns their directory, or `None` when ../shared is absent.
-fn peer_bin() -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} not found", tool.display());
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    let out = Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .expect("run radiance-peer");
-    assert!(out.status.success(), "radiance-peer failed: {out:?}");
-    Some(dir.join("bin"))
-}
 
 /// Image points checked: corners, edge midpoints, centre, and two others.
 const POINTS: [(f64, f64); 11] = [
