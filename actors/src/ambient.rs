@@ -13,6 +13,7 @@ use actix::prelude::*;
 use crossbeam_channel::Sender;
 
 use crate::messages::{AmbientBatch, Blob, ClientId, ToServer};
+use crate::remote::Address;
 use crate::renderer::PieceRenderer;
 use crate::stats::wire_size;
 use crate::worker::LocalRecords;
@@ -65,7 +66,7 @@ impl Message for Finish {
 /// One client's ambient-store.
 pub struct AmbientStore<R: PieceRenderer> {
     client: ClientId,
-    server: Recipient<ToServer>,
+    server: Address<ToServer>,
     outbox: Vec<R::Ambient>,
     batch: usize,
     next_seq: u64,
@@ -81,7 +82,7 @@ impl<R: PieceRenderer> AmbientStore<R> {
     pub fn new(
         client: ClientId,
         renderer: Arc<R>,
-        server: Recipient<ToServer>,
+        server: Address<ToServer>,
         batch: usize,
     ) -> Self {
         let (tx, rx) = crossbeam_channel::unbounded::<Vec<R::Ambient>>();
@@ -134,7 +135,7 @@ impl<R: PieceRenderer> AmbientStore<R> {
         let msg = ToServer::Ambient(batch);
         self.counts.messages += 1;
         self.counts.bytes += wire_size(&msg);
-        self.server.do_send(msg);
+        self.server.tell(msg);
     }
 
     /// Checks and decodes a batch from another client; `None` to drop it.
@@ -198,7 +199,7 @@ impl<R: PieceRenderer> Handler<Drain> for AmbientStore<R> {
     type Result = ();
     fn handle(&mut self, _: Drain, _: &mut Context<Self>) {
         self.flush();
-        self.server.do_send(ToServer::Drained {
+        self.server.tell(ToServer::Drained {
             client: self.client,
             batches: self.next_seq,
         });

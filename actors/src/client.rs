@@ -16,6 +16,8 @@ use crate::messages::{
     ClientId, Hello, Piece, PieceId, SharedLine, ToClient, ToRelay, ToServer, PROTOCOL_VERSION,
 };
 use crate::relay::Relay;
+pub use crate::link::{ClientExit, JoinVia, ServerLink};
+use crate::remote::{ActorName, Address, Mail};
 use crate::renderer::{PieceOutput, PieceRenderer};
 use crate::server::{Admit, Server};
 use crate::stats::{wire_size, ClientStats};
@@ -56,12 +58,15 @@ impl Message for Kill {
     type Result = ();
 }
 
+/// How long a join may take.
+const JOIN_TIMEOUT: Duration = Duration::from_secs(30);
+
 /// The client actor.
 pub struct Client<R: PieceRenderer> {
     renderer: Arc<R>,
     cfg: ClientConfig,
-    server: Addr<Server>,
-    relay: Addr<Relay>,
+    link: ServerLink,
+    exit: Option<(ClientExit, tokio::sync::oneshot::Sender<ClientExit>)>,
     id: Option<ClientId>,
     store: Option<Addr<AmbientStore<R>>>,
     pool: Option<WorkerPool<R, Client<R>, AmbientStore<R>>>,
@@ -84,6 +89,24 @@ impl<R: PieceRenderer> Client<R> {
         server: Addr<Server>,
         relay: Addr<Relay>,
     ) -> Self {
+        Self::with_link(renderer, cfg, ServerLink::local(server, relay))
+    }
+
+    /// Reports how the client ended on `tx` when it stops.
+    pub fn on_exit(mut self, tx: tokio::sync::oneshot::Sender<ClientExit>) -> Self {
+        self.exit = Some((ClientExit::Stopped, tx));
+        self
+    }
+
+    fn set_exit(&mut self, how: ClientExit) {
+        if let Some((e, _)) = &mut self.exit {
+            *e = how;
+        }
+    }
+
+    /// A client rendering with `renderer` for the server `link` reaches,
+    /// in this process or remote: the same client either way.
+    pub fn with_link(renderer: Arc<R>, cfg: ClientConfig, link: ServerLink) -> Self {
         let stats = ClientStats {
             name: cfg.name.clone(),
             threads: cfg.threads,
@@ -92,8 +115,8 @@ impl<R: PieceRenderer> Client<R> {
         Client {
             renderer,
             cfg,
-            server,
-            relay,
+            link,
+            exit: None,
             id: None,
             store: None,
             pool: None,
@@ -116,7 +139,7 @@ impl<R: PieceRenderer> Client<R> {
     fn send(&mut self, msg: ToServer) {
         self.stats.messages_sent += 1;
         self.stats.bytes_sent += wire_size(&msg);
-        self.server.do_send(msg);
+        self.link.server.tell(msg);
     }
 
     /// Feeds idle workers: reconciliations first, then new pieces.
@@ -161,7 +184,7 @@ impl<R: PieceRenderer> Client<R> {
         self.id = Some(id);
         self.stats.client = id.0;
         self.began = Some(std::time::Instant::now());
-        let server = self.server.clone().recipient();
+        let server = self.link.server.clone();
         let store =
             AmbientStore::new(id, self.renderer.clone(), server, self.cfg.ambient_batch).start();
         let pool = WorkerPool::new(
@@ -184,7 +207,11 @@ impl<R: PieceRenderer> Client<R> {
         let elapsed = self.began.map_or(0.0, |t| t.elapsed().as_secs_f64());
         self.stats.idle_secs = (elapsed * self.cfg.threads as f64 - self.stats.busy_secs).max(0.0);
         let mut stats = self.stats.clone();
-        let (server, client) = (self.server.clone(), self.id.unwrap_or(ClientId(u32::MAX)));
+        let (server, client) = (
+            self.link.server.clone(),
+            self.id.unwrap_or(ClientId(u32::MAX)),
+        );
+        self.set_exit(ClientExit::Shutdown);
         ctx.spawn(
             async move {
                 if let Some(store) = store {
@@ -197,7 +224,7 @@ impl<R: PieceRenderer> Client<R> {
                     }
                 }
                 stats.messages_sent += 1;
-                server.do_send(ToServer::Bye { client, stats });
+                server.tell(ToServer::Bye { client, stats });
             }
             .into_actor(self)
             .map(|_, _, ctx| ctx.stop()),
@@ -214,23 +241,41 @@ impl<R: PieceRenderer> Actor for Client<R> {
             name: self.cfg.name.clone(),
             threads: self.cfg.threads,
         };
-        let admit = Admit {
-            hello,
-            slots: self.slots(),
-            to: ctx.address().recipient(),
-        };
-        self.server
-            .send(admit)
-            .into_actor(self)
-            .map(|res, _, ctx| match res {
-                Ok(Ok(_)) => {}
-                Ok(Err(e)) => {
-                    tracing::error!("not admitted: {e}");
-                    ctx.stop();
-                }
-                Err(_) => ctx.stop(),
-            })
-            .wait(ctx);
+        let slots = self.slots();
+        let to = Address::Local(ctx.address().recipient());
+        let join = self.link.join.clone();
+        async move {
+            match join {
+                JoinVia::Local(server) => match server.send(Admit { hello, slots, to }).await {
+                    Ok(r) => r.map(|_| ()).map_err(|e| e.to_string()),
+                    Err(e) => Err(e.to_string()),
+                },
+                JoinVia::Remote(link) => link
+                    .ask::<Result<ClientId, String>>(
+                        ActorName::Server,
+                        Mail::Join { hello, slots },
+                        JOIN_TIMEOUT,
+                    )
+                    .await
+                    .unwrap_or_else(|e| Err(e.to_string()))
+                    .map(|_| ()),
+            }
+        }
+        .into_actor(self)
+        .map(|res, client, ctx| {
+            if let Err(e) = res {
+                tracing::error!("not admitted: {e}");
+                client.set_exit(ClientExit::NotAdmitted(e));
+                ctx.stop();
+            }
+        })
+        .wait(ctx);
+    }
+
+    fn stopped(&mut self, _: &mut Context<Self>) {
+        if let Some((how, tx)) = self.exit.take() {
+            let _ = tx.send(how);
+        }
     }
 }
 
@@ -349,7 +394,7 @@ impl<R: PieceRenderer> Handler<Published> for Client<R> {
         };
         self.stats.messages_sent += 1;
         self.stats.bytes_sent += wire_size(&msg);
-        self.relay.do_send(msg);
+        self.link.relay.tell(msg);
         self.line_arrived(line);
     }
 }

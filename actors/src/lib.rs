@@ -18,6 +18,7 @@ pub mod assembly;
 pub mod client;
 pub mod job;
 pub mod layout;
+pub mod link;
 pub mod local;
 pub mod messages;
 pub mod policy;
@@ -31,6 +32,7 @@ pub mod worker;
 
 pub use assembly::FrameImage;
 pub use client::{Client, ClientConfig};
+pub use link::{ClientExit, JoinVia, ServerLink};
 pub use job::{Job, JobError, StrategyConfig};
 pub use layout::{BarSpan, Rect};
 pub use local::{run_local, LocalJob};

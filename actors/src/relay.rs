@@ -12,6 +12,7 @@ use std::collections::HashMap;
 use actix::prelude::*;
 
 use crate::messages::{ClientId, SharedLine, ToClient, ToRelay};
+use crate::remote::Address;
 
 impl Message for ToRelay {
     type Result = ();
@@ -22,7 +23,7 @@ pub struct RelayJoin {
     /// The client.
     pub client: ClientId,
     /// Where its lines go.
-    pub to: Recipient<ToClient>,
+    pub to: Address<ToClient>,
 }
 
 impl Message for RelayJoin {
@@ -52,7 +53,7 @@ impl Message for GetRelayCounts {
 pub struct Relay {
     lines: HashMap<(u32, u32), (ClientId, SharedLine)>,
     routes: HashMap<(u32, u32), ClientId>,
-    clients: HashMap<ClientId, Recipient<ToClient>>,
+    clients: HashMap<ClientId, Address<ToClient>>,
     counts: RelayCounts,
 }
 
@@ -65,7 +66,7 @@ impl Relay {
             return; // the client that made it keeps its own copy
         }
         if let Some(r) = self.clients.get(to) {
-            r.do_send(ToClient::Line(line.clone()));
+            r.tell(ToClient::Line(line.clone()));
             self.counts.forwarded += 1;
         }
     }

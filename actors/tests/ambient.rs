@@ -47,7 +47,7 @@ async fn batches_out_and_inserts_each_foreign_batch_once() {
     let r = Arc::new(renderers(1, 4, &random_costs(4, 4, 1, 2), &tally).remove(0));
     let (tx, mut rx) = unbounded_channel();
     let server = Probe(tx).start().recipient();
-    let store = AmbientStore::new(ClientId(0), r, server, 2).start();
+    let store = AmbientStore::new(ClientId(0), r, server.into(), 2).start();
 
     store.do_send(LocalRecords(vec![amb(0, 1)]));
     store.do_send(LocalRecords(vec![amb(0, 2), amb(0, 3)]));

@@ -58,7 +58,7 @@ async fn admit(
             .send(Admit {
                 hello,
                 slots: 1,
-                to,
+                to: to.into(),
             })
             .await
             .unwrap(),

@@ -146,6 +146,38 @@ impl<T: Serialize> Peer<T> {
             .map_err(|_| TransportError::NotConnected)
     }
 
+    /// Queues a frame without waiting, for callers on an actor's thread.
+    /// A full queue means the peer cannot keep up: the frame is refused
+    /// ([`TransportError::Overloaded`]) and the connection is closed.
+    pub fn try_send_frame(&self, frame: Bytes) -> Result<(), TransportError> {
+        if self.down.load(Ordering::Acquire) {
+            return Err(TransportError::NotConnected);
+        }
+        if frame.len() > self.cap {
+            return Err(TransportError::MessageTooLarge {
+                len: frame.len(),
+                cap: self.cap,
+            });
+        }
+        match self.tx.try_send(Outbound::Frame(frame)) {
+            Ok(()) => Ok(()),
+            Err(mpsc::error::TrySendError::Closed(_)) => Err(TransportError::NotConnected),
+            Err(mpsc::error::TrySendError::Full(_)) => {
+                self.down.store(true, Ordering::Release);
+                let tx = self.tx.clone();
+                if let Ok(rt) = tokio::runtime::Handle::try_current() {
+                    rt.spawn(async move { tx.send(Outbound::Close).await });
+                }
+                Err(TransportError::Overloaded)
+            }
+        }
+    }
+
+    /// Whether the connection is known to be down.
+    pub fn is_down(&self) -> bool {
+        self.down.load(Ordering::Acquire)
+    }
+
     /// Closes the connection after what is already queued.
     pub async fn close(&self) {
         let _ = self.tx.send(Outbound::Close).await;

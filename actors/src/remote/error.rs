@@ -84,6 +84,9 @@ pub enum TransportError {
     /// A send on a connection that is already down.
     #[error("the connection is down")]
     NotConnected,
+    /// The peer's send queue was full: it cannot keep up, and is dropped.
+    #[error("the peer cannot keep up: its send queue is full")]
+    Overloaded,
     /// This node closed the connection.
     #[error("connection closed by this node")]
     ClosedLocally,

@@ -10,7 +10,7 @@ use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use tokio_util::codec::{Decoder, Encoder, LengthDelimitedCodec};
 
 use super::error::TransportError;
-use crate::messages::{Blob, ClientId, ToClient, ToRelay, ToServer};
+use crate::messages::{Blob, ClientId, Hello, ToClient, ToRelay, ToServer};
 
 /// Default cap on one frame's payload: 64 MiB.
 pub const DEFAULT_MAX_FRAME: usize = 64 << 20;
@@ -29,6 +29,8 @@ pub enum ActorName {
     Client(ClientId),
     /// A client's ambient store.
     AmbientStore(ClientId),
+    /// The receiving node's router itself (replies, setup and joins).
+    Node,
 }
 
 /// The body type radfarm sends: one of the existing actor messages.
@@ -40,6 +42,51 @@ pub enum Mail {
     Client(ToClient),
     /// For the scanline-relay.
     Relay(ToRelay),
+    /// Worker to server, as a request: admit my client. The answer is
+    /// `Result<ClientId, String>`; the server's `Welcome` comes first.
+    Join {
+        /// What the client says about itself.
+        hello: Hello,
+        /// Pieces it takes at once.
+        slots: u32,
+    },
+    /// Worker to server, as a request: the job's setup (answer: a [`Blob`]
+    /// the renderer's crate filled, opaque here).
+    Setup,
+    /// As a request: the server's [`crate::server::ServerStatus`].
+    Status,
+    /// A message whose answer the sender waits for, under `id`.
+    Request {
+        /// Unique among the sender's pending requests on this connection.
+        id: u64,
+        /// The message.
+        body: Box<Mail>,
+    },
+    /// The answer to request `id`: MessagePack of the handler's result.
+    Reply {
+        /// The request's id.
+        id: u64,
+        /// The answer.
+        body: Blob,
+    },
+}
+
+impl From<ToServer> for Mail {
+    fn from(m: ToServer) -> Mail {
+        Mail::Server(m)
+    }
+}
+
+impl From<ToClient> for Mail {
+    fn from(m: ToClient) -> Mail {
+        Mail::Client(m)
+    }
+}
+
+impl From<ToRelay> for Mail {
+    fn from(m: ToRelay) -> Mail {
+        Mail::Relay(m)
+    }
 }
 
 /// One message and the actor it is for.

@@ -14,12 +14,15 @@
 //! Not here yet: reconnect with backoff, the rule for both sides dialing at
 //! once, and the actor addresses (`tell`/`ask`) built on top.
 
+pub mod address;
 pub mod auth;
 pub mod connection;
+pub mod dial;
 pub mod error;
 pub mod frame;
 pub mod handshake;
 pub mod listener;
+pub mod serve;
 pub mod watched;
 
 use std::collections::HashSet;
@@ -28,22 +31,33 @@ use std::time::Duration;
 
 use parking_lot::RwLock;
 
+pub use address::{broadcast, Address, AskError, Link};
 pub use auth::{check_listen, AdmissionError, Secret, TOKEN_ENV};
 pub use connection::{ConnId, Event, Peer};
 pub use error::TransportError;
 pub use frame::{encode_message, ActorName, Envelope, Mail, NodeId, DEFAULT_MAX_FRAME};
+pub use dial::{run_worker, WorkerConfig, WorkerError, WorkerReport};
+pub use serve::{serve, Notice, ServeConfig, Serving};
 pub use listener::{accept_stream, connect, connect_stream, Listener};
 
 use crate::messages::PROTOCOL_VERSION;
 
-/// The actors this node hosts; a message for any other closes its connection.
+/// The actors this node hosts; a message for any other closes its
+/// connection. [`ActorName::Node`] (the node's router) is always hosted.
 #[derive(Clone, Debug, Default)]
-pub struct Directory(Arc<RwLock<HashSet<ActorName>>>);
+pub struct Directory(Arc<RwLock<HashSet<ActorName>>>, bool);
 
 impl Directory {
     /// A directory of `names`.
     pub fn of(names: impl IntoIterator<Item = ActorName>) -> Directory {
-        Directory(Arc::new(RwLock::new(names.into_iter().collect())))
+        Directory(Arc::new(RwLock::new(names.into_iter().collect())), false)
+    }
+
+    /// A worker's directory: its one client, under whatever id the server
+    /// gives it (the server's `Welcome` arrives before the answer to the
+    /// join), and that client's ambient store.
+    pub fn worker() -> Directory {
+        Directory(Arc::default(), true)
     }
 
     /// Adds an actor (seen at once by every connection sharing this directory).
@@ -58,7 +72,8 @@ impl Directory {
 
     /// Whether this node hosts `name`.
     pub fn contains(&self, name: &ActorName) -> bool {
-        self.0.read().contains(name)
+        let client = matches!(name, ActorName::Client(_) | ActorName::AmbientStore(_));
+        *name == ActorName::Node || (self.1 && client) || self.0.read().contains(name)
     }
 }
 

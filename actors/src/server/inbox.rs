@@ -5,7 +5,7 @@
 use actix::prelude::*;
 use tokio::time::Instant;
 
-use super::{Admit, Member, Phase, Server};
+use super::{Admit, GetStatus, LoseClient, Member, Phase, Server, ServerStatus, StartNow};
 use crate::job::JobError;
 use crate::messages::{ClientId, ToClient, ToServer, PROTOCOL_VERSION};
 use crate::policy::Event;
@@ -25,16 +25,17 @@ impl Handler<Admit> for Server {
             });
         }
         let id = ClientId(self.members.len() as u32);
-        msg.to.do_send(ToClient::Welcome { client: id });
+        let to = msg.to.for_client(id);
+        to.tell(ToClient::Welcome { client: id });
         for b in &self.ambient_log {
-            msg.to.do_send(ToClient::Ambient(b.clone()));
+            to.tell(ToClient::Ambient(b.clone()));
         }
         self.relay.do_send(RelayJoin {
             client: id,
-            to: msg.to.clone(),
+            to: to.clone(),
         });
         let member = Member {
-            to: msg.to,
+            to,
             hello: msg.hello,
             slots: msg.slots,
             last_seen: Instant::now(),
@@ -52,17 +53,62 @@ impl Handler<Admit> for Server {
                 ctx,
             );
         } else if self.members.len() as u32 >= self.cfg.start_after {
-            self.started = true;
-            let all: Vec<(ClientId, u32)> =
-                self.members.iter().map(|(&c, m)| (c, m.slots)).collect();
-            for &(c, _) in &all {
-                self.feed(Event::Joined(c), ctx);
-            }
-            for (c, n) in all {
-                self.feed(Event::Want { client: c, n }, ctx);
-            }
+            self.start_work(ctx);
         }
         Ok(id)
+    }
+}
+
+impl Server {
+    /// Hands out work to every client admitted and not lost.
+    fn start_work(&mut self, ctx: &mut Context<Self>) {
+        self.started = true;
+        let all: Vec<(ClientId, u32)> = self
+            .members
+            .iter()
+            .filter(|(_, m)| !m.lost)
+            .map(|(&c, m)| (c, m.slots))
+            .collect();
+        for &(c, _) in &all {
+            self.feed(Event::Joined(c), ctx);
+        }
+        for (c, n) in all {
+            self.feed(Event::Want { client: c, n }, ctx);
+        }
+    }
+}
+
+impl Handler<StartNow> for Server {
+    type Result = ();
+
+    fn handle(&mut self, _: StartNow, ctx: &mut Context<Self>) {
+        if !self.started {
+            self.start_work(ctx);
+        }
+    }
+}
+
+impl Handler<LoseClient> for Server {
+    type Result = ();
+
+    fn handle(&mut self, msg: LoseClient, ctx: &mut Context<Self>) {
+        if self.members.get(&msg.0).is_some_and(|m| !m.lost) {
+            self.lose(msg.0, ctx);
+        }
+    }
+}
+
+impl Handler<GetStatus> for Server {
+    type Result = MessageResult<GetStatus>;
+
+    fn handle(&mut self, _: GetStatus, _: &mut Context<Self>) -> Self::Result {
+        MessageResult(ServerStatus {
+            admitted: self.members.len() as u32,
+            live: self.live().len() as u32,
+            started: self.started,
+            pieces: self.stats.pieces,
+            complete: self.policy.complete(),
+        })
     }
 }
 
@@ -132,12 +178,16 @@ impl Server {
             }
             ToServer::Ambient(batch) => {
                 self.stats.ambient_batches += 1;
-                for (c, m) in &self.members {
-                    if *c != from && !m.lost {
-                        m.to.do_send(ToClient::Ambient(batch.clone()));
-                    }
+                let others = self
+                    .members
+                    .iter()
+                    .filter(|(c, m)| **c != from && !m.lost)
+                    .map(|(_, m)| &m.to);
+                let msg = ToClient::Ambient(batch);
+                crate::remote::address::broadcast(others, &msg);
+                if let ToClient::Ambient(batch) = msg {
+                    self.ambient_log.push(batch);
                 }
-                self.ambient_log.push(batch);
             }
             ToServer::Heartbeat { .. } => {}
             ToServer::Drained { client, .. } => {

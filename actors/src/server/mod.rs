@@ -21,6 +21,7 @@ use crate::job::{Job, JobError};
 use crate::messages::{AmbientBatch, ClientId, Hello, ToClient, ToRelay, ToServer};
 use crate::policy::{Command, Event, Policy};
 use crate::relay::Relay;
+use crate::remote::{Address, Mail};
 use crate::stats::JobStats;
 
 mod inbox;
@@ -40,12 +41,57 @@ pub struct Admit {
     pub hello: Hello,
     /// Pieces it takes at once (workers plus prefetch).
     pub slots: u32,
-    /// Where the server sends its messages.
-    pub to: Recipient<ToClient>,
+    /// Where the server sends its messages (in this process or remote).
+    pub to: Address<ToClient>,
 }
 
 impl Message for Admit {
     type Result = Result<ClientId, JobError>;
+}
+
+/// Loses a client at once (its connection went down): its pieces go back
+/// to the pool. Not a wire message.
+pub struct LoseClient(pub ClientId);
+
+impl Message for LoseClient {
+    type Result = ();
+}
+
+/// Starts handing out work with the clients admitted so far, even if fewer
+/// than `start_after` (`--wait-timeout`). Not a wire message.
+pub struct StartNow;
+
+impl Message for StartNow {
+    type Result = ();
+}
+
+/// Asks the server how the job stands.
+#[derive(Clone, Copy, Debug)]
+pub struct GetStatus;
+
+/// How the job stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ServerStatus {
+    /// Clients ever admitted.
+    pub admitted: u32,
+    /// Clients admitted and not lost.
+    pub live: u32,
+    /// Whether work is being handed out.
+    pub started: bool,
+    /// Pieces in the job.
+    pub pieces: u64,
+    /// Whether every piece is in.
+    pub complete: bool,
+}
+
+impl Message for GetStatus {
+    type Result = ServerStatus;
+}
+
+impl From<GetStatus> for Mail {
+    fn from(_: GetStatus) -> Mail {
+        Mail::Status
+    }
 }
 
 /// Server settings.
@@ -91,7 +137,7 @@ pub struct ServerHandle {
 }
 
 struct Member {
-    to: Recipient<ToClient>,
+    to: Address<ToClient>,
     hello: Hello,
     slots: u32,
     last_seen: Instant,
@@ -176,13 +222,13 @@ impl Server {
                         }
                     }
                     if let Some(m) = self.members.get(&client) {
-                        m.to.do_send(ToClient::Assign(pieces));
+                        m.to.tell(ToClient::Assign(pieces));
                     }
                 }
                 Command::Revoke { client, pieces } => {
                     self.stats.revokes += 1;
                     if let Some(m) = self.members.get(&client) {
-                        m.to.do_send(ToClient::Revoke(pieces));
+                        m.to.tell(ToClient::Revoke(pieces));
                     }
                 }
                 Command::Abort(why) => return self.fail(JobError::Aborted(why), ctx),
@@ -196,7 +242,7 @@ impl Server {
     fn drain(&mut self) {
         let live = self.live();
         for c in &live {
-            self.members[c].to.do_send(ToClient::Drain);
+            self.members[c].to.tell(ToClient::Drain);
         }
         self.phase = Phase::Draining(live);
     }
@@ -204,7 +250,7 @@ impl Server {
     fn close(&mut self) {
         let live = self.live();
         for c in &live {
-            self.members[c].to.do_send(ToClient::Shutdown);
+            self.members[c].to.tell(ToClient::Shutdown);
         }
         self.phase = Phase::Closing(live);
     }
@@ -254,7 +300,7 @@ impl Server {
 
     fn fail(&mut self, err: JobError, ctx: &mut Context<Self>) {
         for c in self.live() {
-            self.members[&c].to.do_send(ToClient::Shutdown);
+            self.members[&c].to.tell(ToClient::Shutdown);
         }
         if let Some(r) = self.reply.take() {
             let _ = r.send(Err(err));

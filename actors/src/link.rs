@@ -1,0 +1,70 @@
+//! Where a client finds its server and relay: the [`ServerLink`] of
+//! addresses that makes one [`crate::Client`] work the same in this process
+//! or on another host, and how a client ended ([`ClientExit`]).
+//!
+//! No Radiance counterpart (the paper's PVM render task found its master
+//! through PVM's task ids).
+
+use actix::prelude::*;
+
+use crate::messages::{ToRelay, ToServer};
+use crate::relay::Relay;
+use crate::remote::{ActorName, Address, Link};
+use crate::server::Server;
+
+/// How a client asks to join.
+#[derive(Clone, Debug)]
+pub enum JoinVia {
+    /// A server in this process.
+    Local(Addr<Server>),
+    /// A server behind a connection: an `ask` of [`Mail::Join`].
+    Remote(Link),
+}
+
+/// Where a client's server and relay are, in this process or remote.
+#[derive(Clone, Debug)]
+pub struct ServerLink {
+    /// The server.
+    pub server: Address<ToServer>,
+    /// The scanline-relay.
+    pub relay: Address<ToRelay>,
+    /// How to join.
+    pub join: JoinVia,
+}
+
+impl ServerLink {
+    /// A server and relay in this process.
+    pub fn local(server: Addr<Server>, relay: Addr<Relay>) -> ServerLink {
+        ServerLink {
+            server: server.clone().into(),
+            relay: relay.into(),
+            join: JoinVia::Local(server),
+        }
+    }
+
+    /// The server and relay behind `link`.
+    pub fn remote(link: Link) -> ServerLink {
+        ServerLink {
+            server: Address::Remote {
+                link: link.clone(),
+                actor: ActorName::Server,
+            },
+            relay: Address::Remote {
+                link: link.clone(),
+                actor: ActorName::Relay,
+            },
+            join: JoinVia::Remote(link),
+        }
+    }
+}
+
+/// How a client ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ClientExit {
+    /// The server shut it down after the job (`Bye` sent).
+    Shutdown,
+    /// Admission was refused, or the server was unreachable.
+    NotAdmitted(String),
+    /// Stopped otherwise (killed, or its server went away).
+    Stopped,
+}

@@ -1,0 +1,340 @@
+//! The server's side of the star: listens, admits workers, and routes what
+//! each connection brings to the server and relay actors of this process.
+//!
+//! No Radiance counterpart (rpiece's processes share files instead). One
+//! router task on the transport's own tokio runtime takes every
+//! connection's events, so decoding never runs on an actix thread. Rules:
+//! - Only workers dial; the server never does. A connection from a node id
+//!   already connected replaces the old one, which is closed and its
+//!   client lost at once, whatever the incarnations: the same incarnation
+//!   is a redial, a new one a restart (a new member).
+//! - A connection going down loses its client at once (its pieces go back
+//!   to the pool); the transport's heartbeat timeout makes a frozen worker
+//!   go down.
+//! - Mail for the server must carry the connection's own client id, and
+//!   only requests and server or relay mail may come from a worker; any
+//!   other frame closes that connection only.
+
+use std::collections::HashMap;
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use actix::prelude::*;
+use parking_lot::Mutex;
+use serde::Serialize;
+use tokio::sync::mpsc;
+
+use super::address::{Address, Link};
+use super::connection::{ConnId, Event};
+use super::frame::{ActorName, Envelope, Mail, NodeId};
+use super::listener::Listener;
+use super::{TransportConfig, TransportError};
+use crate::messages::{Blob, ClientId, ToRelay, ToServer};
+use crate::relay::Relay;
+use crate::server::{Admit, GetStatus, LoseClient, Server};
+
+/// What the router reports to whoever runs it (the `render` command
+/// prints these on standard error).
+#[derive(Clone, Debug)]
+pub enum Notice {
+    /// A worker's connection was admitted; `accepted` counts every
+    /// connection admitted so far.
+    Connected {
+        /// The worker.
+        node: NodeId,
+        /// Where from.
+        conn: ConnId,
+        /// Connections admitted so far.
+        accepted: u64,
+    },
+    /// A worker's client joined the job.
+    Joined {
+        /// The worker.
+        node: NodeId,
+        /// Its client's id.
+        client: ClientId,
+    },
+    /// A worker left or was dropped, and why.
+    Left {
+        /// The worker.
+        node: NodeId,
+        /// Its client, if it had joined.
+        client: Option<ClientId>,
+        /// Why.
+        why: String,
+    },
+    /// A connection failed its handshake.
+    Refused {
+        /// Where it came from.
+        addr: SocketAddr,
+        /// Why.
+        why: String,
+    },
+    /// No worker is left and there are no local clients: the job waits.
+    NoWorkers,
+}
+
+/// How the server side listens.
+pub struct ServeConfig {
+    /// The transport settings (a server directory: server and relay).
+    pub transport: TransportConfig,
+    /// Where to listen.
+    pub listen: SocketAddr,
+    /// Allow listening beyond loopback without a secret.
+    pub insecure: bool,
+    /// The job's setup, sent to each worker that asks (opaque here).
+    pub setup: Blob,
+    /// Clients of this process (with none, the last worker leaving is reported).
+    pub local_clients: u32,
+    /// Where notices go.
+    pub notice: Arc<dyn Fn(Notice) + Send + Sync>,
+}
+
+/// A listening server side. Dropping it stops accepting and routing.
+pub struct Serving {
+    /// The address bound (the real port when asked for port 0).
+    pub addr: SocketAddr,
+    _listener: Listener,
+    router: tokio::task::JoinHandle<()>,
+}
+
+impl Drop for Serving {
+    fn drop(&mut self) {
+        self.router.abort();
+    }
+}
+
+/// Listens on `cfg.listen` from a task of `rt` (the transport runtime) and
+/// routes every admitted connection to `server` and `relay`.
+pub async fn serve(
+    rt: &tokio::runtime::Handle,
+    cfg: ServeConfig,
+    server: Addr<Server>,
+    relay: Addr<Relay>,
+) -> Result<Serving, TransportError> {
+    let mut transport = cfg.transport.clone();
+    transport.actors = super::Directory::of([ActorName::Server, ActorName::Relay]);
+    let (listen, insecure) = (cfg.listen, cfg.insecure);
+    let bound = rt
+        .spawn(async move { Listener::bind::<Mail>(listen, transport, insecure).await })
+        .await
+        .map_err(|e| TransportError::Io(std::io::Error::other(e)))?;
+    let (listener, events) = bound?;
+    let router = Router {
+        cfg,
+        server,
+        relay,
+        conns: HashMap::new(),
+        by_node: HashMap::new(),
+        accepted: 0,
+    };
+    Ok(Serving {
+        addr: listener.local_addr(),
+        _listener: listener,
+        router: rt.spawn(router.run(events)),
+    })
+}
+
+struct Conn {
+    link: Link,
+    node: NodeId,
+    client: Arc<Mutex<Option<ClientId>>>,
+}
+
+struct Router {
+    cfg: ServeConfig,
+    server: Addr<Server>,
+    relay: Addr<Relay>,
+    conns: HashMap<ConnId, Conn>,
+    by_node: HashMap<String, ConnId>,
+    accepted: u64,
+}
+
+impl Router {
+    async fn run(mut self, mut events: mpsc::Receiver<Event<Mail>>) {
+        while let Some(event) = events.recv().await {
+            match event {
+                Event::Up(peer) => self.up(Link::new(peer)),
+                Event::Message { conn, envelope } => self.message(conn, envelope),
+                Event::Down { conn, error, .. } => self.down(conn, error.to_string()),
+                Event::Refused { addr, error } => (self.cfg.notice)(Notice::Refused {
+                    addr,
+                    why: error.to_string(),
+                }),
+            }
+        }
+    }
+
+    fn up(&mut self, link: Link) {
+        let (conn, node) = (link.peer().conn(), link.peer().node().clone());
+        self.accepted += 1;
+        if let Some(old) = self.by_node.insert(node.id.clone(), conn) {
+            let why = if self.conns.get(&old).is_some_and(|c| c.node == node) {
+                "replaced by a new connection from the same node"
+            } else {
+                "restarted (a new incarnation connected)"
+            };
+            self.drop_conn(old, why.into());
+        }
+        (self.cfg.notice)(Notice::Connected {
+            node: node.clone(),
+            conn,
+            accepted: self.accepted,
+        });
+        let client = Arc::new(Mutex::new(None));
+        self.conns.insert(conn, Conn { link, node, client });
+    }
+
+    /// Forgets a connection, loses its client and closes it.
+    fn drop_conn(&mut self, conn: ConnId, why: String) {
+        let Some(c) = self.conns.remove(&conn) else {
+            return;
+        };
+        if self.by_node.get(&c.node.id) == Some(&conn) {
+            self.by_node.remove(&c.node.id);
+        }
+        c.link.fail_pending();
+        let client = *c.client.lock();
+        if let Some(id) = client {
+            self.server.do_send(LoseClient(id));
+        }
+        let peer = c.link.peer().clone();
+        tokio::spawn(async move { peer.close().await });
+        (self.cfg.notice)(Notice::Left {
+            node: c.node,
+            client,
+            why,
+        });
+        let joined = self.conns.values().any(|c| c.client.lock().is_some());
+        if client.is_some() && !joined && self.cfg.local_clients == 0 {
+            (self.cfg.notice)(Notice::NoWorkers);
+        }
+    }
+
+    fn down(&mut self, conn: ConnId, why: String) {
+        self.drop_conn(conn, why);
+    }
+
+    fn message(&mut self, conn: ConnId, envelope: Envelope<Mail>) {
+        let Some(c) = self.conns.get(&conn) else {
+            return;
+        };
+        let client = *c.client.lock();
+        let fault = match envelope.body {
+            Mail::Server(m) if client.is_some() && sender(&m) == client => {
+                self.server.do_send(m);
+                None
+            }
+            Mail::Relay(m) if client.is_some() && relay_sender(&m) == client => {
+                self.relay.do_send(m);
+                None
+            }
+            Mail::Reply { id, body } => {
+                c.link.resolve(id, body);
+                None
+            }
+            Mail::Request { id, body } => self.request(conn, id, *body),
+            Mail::Server(_) | Mail::Relay(_) => {
+                Some("a message for another client, or before joining")
+            }
+            _ => Some("a message a worker may not send"),
+        };
+        if let Some(why) = fault {
+            let why = TransportError::Unexpected {
+                expected: "server or relay mail for its own client, or a request",
+                got: why,
+            };
+            self.drop_conn(conn, why.to_string());
+        }
+    }
+
+    /// Runs a request on its own task and replies on the connection.
+    fn request(&mut self, conn: ConnId, id: u64, body: Mail) -> Option<&'static str> {
+        let c = &self.conns[&conn];
+        let (link, slot) = (c.link.clone(), c.client.clone());
+        let (server, relay) = (self.server.clone(), self.relay.clone());
+        let own = *slot.lock();
+        let setup = self.cfg.setup.clone();
+        let notice = self.cfg.notice.clone();
+        let node = c.node.clone();
+        let joined = slot.lock().is_some();
+        match &body {
+            Mail::Join { .. } if joined => return Some("a second join"),
+            Mail::Join { .. } | Mail::Setup | Mail::Status => {}
+            Mail::Server(m) if joined && sender(m) == own => {}
+            Mail::Relay(m) if joined && relay_sender(m) == own => {}
+            _ => return Some("a request a worker may not make"),
+        }
+        tokio::spawn(async move {
+            let answer = match body {
+                Mail::Join { hello, slots } => {
+                    let to = Address::Remote {
+                        link: link.clone(),
+                        actor: ActorName::Node,
+                    };
+                    let r = match server.send(Admit { hello, slots, to }).await {
+                        Ok(r) => r.map_err(|e| e.to_string()),
+                        Err(e) => Err(e.to_string()),
+                    };
+                    if let Ok(client) = r {
+                        *slot.lock() = Some(client);
+                        if link.peer().is_down() {
+                            server.do_send(LoseClient(client));
+                        } else {
+                            notice(Notice::Joined { node, client });
+                        }
+                    }
+                    reply(&r)
+                }
+                Mail::Setup => reply(&setup),
+                // An actor that is gone gives no answer: the ask times out.
+                Mail::Status => match server.send(GetStatus).await {
+                    Ok(status) => reply(&status),
+                    Err(_) => return,
+                },
+                Mail::Server(m) => match server.send(m).await {
+                    Ok(()) => reply(&()),
+                    Err(_) => return,
+                },
+                Mail::Relay(m) => match relay.send(m).await {
+                    Ok(()) => reply(&()),
+                    Err(_) => return,
+                },
+                _ => unreachable!("checked above"),
+            };
+            match answer {
+                Ok(body) => {
+                    let _ = link.send(ActorName::Node, Mail::Reply { id, body });
+                }
+                Err(e) => tracing::error!("cannot encode an answer: {e}"),
+            }
+        });
+        None
+    }
+}
+
+fn reply<T: Serialize>(answer: &T) -> Result<Blob, rmp_serde::encode::Error> {
+    rmp_serde::to_vec(answer).map(Blob)
+}
+
+/// The client a message to the server comes from.
+fn sender(m: &ToServer) -> Option<ClientId> {
+    Some(match m {
+        ToServer::Want { client, .. }
+        | ToServer::Done { client, .. }
+        | ToServer::Failed { client, .. }
+        | ToServer::Released { client, .. }
+        | ToServer::Heartbeat { client }
+        | ToServer::Drained { client, .. }
+        | ToServer::Bye { client, .. } => *client,
+        ToServer::Ambient(b) => b.origin,
+    })
+}
+
+/// The client a message to the relay comes from (a worker may only publish).
+fn relay_sender(m: &ToRelay) -> Option<ClientId> {
+    match m {
+        ToRelay::Publish { client, .. } => Some(*client),
+        ToRelay::Route { .. } => None,
+    }
+}
