@@ -24,6 +24,7 @@ fn farm(strategy: Strategy, clients: u32) -> FarmArgs {
         estimate_by: EstimateBy::Intersections,
         balance: Switch::On,
         ambient_share: Switch::On,
+        listen: Default::default(),
     }
 }
 
@@ -58,6 +59,7 @@ fn static_and_scanbar_reproduce_the_sequential_render() {
                 vec![v.clone()],
                 params,
                 0.67,
+                None,
             )
             .expect("farm render");
             let what = format!("{strategy:?} with {clients} clients");
@@ -106,6 +108,7 @@ fn windows_cover_the_picture_and_stay_close_to_it() {
         vec![v.clone()],
         params,
         0.67,
+        None,
     )
     .unwrap();
     let c = radfarm::image::compare::compare(&out.frames[0], &seq.image, None).unwrap();

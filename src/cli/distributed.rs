@@ -72,6 +72,8 @@ pub struct FarmArgs {
     /// Share ambient values between clients (each client has its own cache).
     #[arg(long, value_enum, default_value = "on", value_name = "on|off")]
     pub ambient_share: super::args::Switch,
+    #[command(flatten)]
+    pub listen: super::listen::ListenArgs,
 }
 
 /// Frames rendered by the actor system, and the job's statistics.
@@ -93,13 +95,21 @@ pub fn render_farm(
     views: Vec<View>,
     params: PictParams,
     jitter: f64,
+    setup: Option<Vec<u8>>,
 ) -> Result<FarmResult, String> {
     let strategy = farm.strategy.ok_or("no --strategy")?;
-    let clients = farm.clients.max(1);
+    let listening = farm.listen.listen.is_some();
+    // With --listen, local clients may be none: remote workers only.
+    let local = if listening {
+        farm.clients
+    } else {
+        farm.clients.max(1)
+    };
+    let clients = (local + farm.listen.wait_workers).max(1);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get() as u32);
-    let threads = farm.client_threads.unwrap_or((cores / clients).max(1));
+    let threads = farm.client_threads.unwrap_or((cores / local.max(1)).max(1));
     let frames = views.len() as u32;
-    let renderers: Vec<Arc<FarmRenderer>> = (0..clients as usize)
+    let mut renderers: Vec<Arc<FarmRenderer>> = (0..local.max(1) as usize)
         .map(|i| {
             let r = renderers[i.min(renderers.len() - 1)].clone();
             let f = FarmRenderer::new(r, views.clone(), params, jitter);
@@ -158,9 +168,20 @@ pub fn render_farm(
     };
     let mut counts = crate::raytrace::RayCounts::default();
     let keep = renderers.clone();
-    let out = actix::System::new()
-        .block_on(run_local(&job, server, renderers, &client))
-        .map_err(|e| e.to_string())?;
+    renderers.truncate(local as usize);
+    let out = match setup {
+        Some(setup) => super::listen::run_listening(
+            &farm.listen,
+            &job,
+            server,
+            renderers,
+            &client,
+            setup,
+        )?,
+        None => actix::System::new()
+            .block_on(run_local(&job, server, renderers, &client))
+            .map_err(|e| e.to_string())?,
+    };
     let frames = out
         .frames
         .into_iter()

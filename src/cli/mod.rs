@@ -5,9 +5,12 @@ mod ambient;
 pub mod args;
 pub mod compare;
 pub mod distributed;
+mod listen;
 mod output;
 mod run;
+mod setup;
 pub mod simulate;
+mod worker;
 mod stats;
 
 pub use args::{split_args, RenderArgs};
@@ -26,6 +29,7 @@ pub fn run_with(argv: &[String]) -> i32 {
     match argv.get(1).map(String::as_str) {
         Some("compare") => return compare::run(&argv[1..]),
         Some("simulate") => return simulate::run(&argv[1..]),
+        Some("worker") => return worker::run(&argv[1..]),
         _ => {}
     }
     let split = split_args(argv.get(1..).unwrap_or(&[]));

@@ -63,7 +63,7 @@ fn build_view(view_args: &[String]) -> Result<View, RenderError> {
 }
 
 /// The shading options, from rpict's option words.
-fn render_options(args: &RenderArgs) -> Result<RenderOptions, RenderError> {
+pub(super) fn render_options(args: &RenderArgs) -> Result<RenderOptions, RenderError> {
     if args.dr != 1 {
         return Err(RenderError::Usage(format!(
             "-dr {} is not supported: mirrors are not virtual light sources yet",
@@ -196,7 +196,11 @@ pub fn render(
     let mut farm_stats = None;
     let (images, counts, nonfinite) = if args.farm.strategy.is_some() {
         let replicas = client_renderers(args, ambient_list, &renderer)?;
-        let r = render_farm(&args.farm, replicas, views.clone(), params, args.pj)
+        let setup = match args.farm.listen.listen {
+            Some(_) => Some(super::setup::JobSetup::new(args, ambient_list, &views, params)?.to_bytes()),
+            None => None,
+        };
+        let r = render_farm(&args.farm, replicas, views.clone(), params, args.pj, setup)
             .map_err(RenderError::Usage)?;
         farm_stats = Some((r.stats, r.estimate.total()));
         (r.frames, r.counts, 0)
