@@ -7,10 +7,12 @@
 //! its shared cache (ambient.c, ambcomp.c, ambio.c), `view` the view types
 //! (image.c), `image`
 //! the picture formats (color.c, header.c), `pict` rpict's pixel sampling
-//! (rpict.c), and `cli` the `render` command.
+//! (rpict.c), `bundle` the expanded scene and data files a server ships
+//! to its workers, and `cli` the `render` command.
 
 pub mod accel;
 pub mod ambient;
+pub mod bundle;
 pub mod cli;
 pub mod color;
 pub mod costmap;
