@@ -133,11 +133,22 @@ listen_addr() {
   return 1
 }
 
-# One distributed render: name, then the index of a worker to kill -9 and
-# the delay before killing it (or 0 0). Sets T_RUN and KILLED_EARLY.
+# CPU time (user + system, in clock ticks) a process has used so far,
+# or nothing if it is gone.
+cpu_ticks() {
+  local stat
+  stat=$(cat "/proc/$1/stat" 2> /dev/null) || return 0
+  # Fields after the command name, which is in parentheses.
+  echo "${stat##*) }" | awk '{ print $12 + $13 }'
+}
+
+# One distributed render: name, then the index of a worker to kill -9 once
+# it has used `at` clock ticks of CPU (or 0 0). Sets T_RUN, the wall time,
+# and TICKS[i], the CPU each worker had used when last seen.
 run() {
-  local name=$1 victim=$2 delay=$3 log="$WORK/$1-server.log" out="$WORK/$1.hdr"
-  local server addr i t0 status=0 wpid=()
+  local name=$1 victim=$2 at=$3 log="$WORK/$1-server.log" out="$WORK/$1.hdr"
+  local server addr i t0 status=0 ticks killed=0 wpid=()
+  TICKS=()
   t0=$(now)
   ip netns exec "$SRV" timeout 150 "$RENDER" --strategy window --windows "$WINDOWS" \
     --listen "$NET.1:0" --wait-workers ${#WORKERS[@]} --clients 0 \
@@ -153,18 +164,30 @@ run() {
     PIDS+=("${wpid[i]}")
     # No "Killed" notice from the shell when it is killed below.
     disown "${wpid[i]}"
+    TICKS[i]=0
   done
-  if [ "$victim" != 0 ]; then
-    sleep "$delay"
-    kill -0 "$server" 2> /dev/null ||
-      fail "$name: the render ended before the kill at ${delay} s; raise RES"
-    kill -9 "${wpid[victim]}" || fail "$name: worker $victim was already gone"
-    say "$name: killed worker $victim (pid ${wpid[victim]}) at ${delay} s"
-  fi
+  # Watch the workers' CPU while the server runs; kill the victim once it
+  # has done part of its share, which is mid-render by construction.
+  while kill -0 "$server" 2> /dev/null; do
+    for i in "${WORKERS[@]}"; do
+      [ "$killed" = 1 ] && [ "$i" = "$victim" ] && continue
+      ticks=$(cpu_ticks "${wpid[i]}")
+      [ -n "$ticks" ] && TICKS[i]=$ticks
+    done
+    if [ "$victim" != 0 ] && [ "$killed" = 0 ] && [ "${TICKS[victim]}" -ge "$at" ]; then
+      kill -9 "${wpid[victim]}" || fail "$name: worker $victim was already gone"
+      killed=1
+      say "$name: killed worker $victim (pid ${wpid[victim]}) after ${TICKS[victim]} ticks of CPU, at $(elapsed "$t0" "$(now)") s"
+    fi
+    sleep 0.05
+  done
   wait "$server" || status=$?
   T_RUN=$(elapsed "$t0" "$(now)")
   for i in "${WORKERS[@]}"; do kill -9 "${wpid[i]}" 2> /dev/null || true; done
   [ "$status" = 0 ] || fail "$name: server exited with $status$(logs "$name")"
+  if [ "$victim" != 0 ] && [ "$killed" = 0 ]; then
+    fail "$name: the render ended before worker $victim reached $at ticks; raise RES"
+  fi
   [ -s "$out" ] || fail "$name: no image written"
   "$RENDER" compare "$out" "$WORK/single.hdr" --max 0 > "$WORK/$name-compare.txt" 2>&1 ||
     fail "$name: image differs from the single-process render: $(cat "$WORK/$name-compare.txt")"
@@ -174,11 +197,13 @@ run() {
 
 run three 0 0
 T_THREE=$T_RUN
-say "3-worker render: ${T_THREE} s, image equal to the single-process one"
+say "3-worker render: ${T_THREE} s, image equal to the single-process one;" \
+  "CPU ticks per worker: ${TICKS[*]}"
 
-# Kill a worker half-way through what the clean run took.
-DELAY=$(awk -v t="$T_THREE" 'BEGIN { printf "%.2f", t / 2 }')
-run kill 2 "$DELAY"
+# Kill worker 2 when it has used half the CPU it needed in the clean run.
+AT=$((TICKS[2] / 2))
+[ "$AT" -gt 0 ] || fail "worker 2 used no CPU in the clean run$(logs three)"
+run kill 2 "$AT"
 T_KILL=$T_RUN
 say "3 workers, worker 2 killed: ${T_KILL} s, image complete and equal"
 grep -ih "lost\|left\|down\|returned\|redo" "$WORK/kill-server.log" | head -n 5 |
