@@ -14,12 +14,14 @@
 # says whether this machine can run it (exit 0) or why not (exit 3).
 #
 # Environment: RENDER (the binary; default target/debug/render, built if
-# absent), RES (image size, default 512), WINDOWS (default 64), KEEP=1
-# (keep the work directory).
+# absent), RES (image size, default 1024: with the debug binary each
+# worker then renders for a few tenths of a second, enough to be killed
+# half-way; at 128 a worker is done in a few hundredths), WINDOWS
+# (default 64), KEEP=1 (keep the work directory).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-RES=${RES:-512}
+RES=${RES:-1024}
 WINDOWS=${WINDOWS:-64}
 SCENE=scenes/cornell/cornell.rad
 VIEW=scenes/cornell/front.vf
@@ -149,6 +151,7 @@ run() {
   local name=$1 victim=$2 at=$3 log="$WORK/$1-server.log" out="$WORK/$1.hdr"
   local server addr i t0 status=0 ticks killed=0 wpid=()
   TICKS=()
+  : > "$log"
   t0=$(now)
   ip netns exec "$SRV" timeout 150 "$RENDER" --strategy window --windows "$WINDOWS" \
     --listen "$NET.1:0" --wait-workers ${#WORKERS[@]} --clients 0 \
