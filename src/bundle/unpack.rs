@@ -26,7 +26,7 @@ impl Bundle {
     pub fn unpack(&self, cache_dir: &Path) -> Result<PathBuf, BundleError> {
         fs::create_dir_all(cache_dir).map_err(|e| BundleError::io(cache_dir, e))?;
         let dir = cache_dir.join(&self.hash);
-        if self.verify(&dir)? {
+        if self.verify(&dir) {
             return Ok(dir.join(MAIN_SCENE));
         }
         let fresh = tempfile::Builder::new()
@@ -37,6 +37,11 @@ impl Bundle {
         for e in &self.contents.entries {
             write_file(fresh.path(), &e.path, &self.contents.contents[&e.sha256])?;
         }
+        // Another worker on this cache may have finished meanwhile; what it
+        // made is as good as ours and may be in use.
+        if self.verify(&dir) {
+            return Ok(dir.join(MAIN_SCENE));
+        }
         discard(cache_dir, &dir)?;
         match fs::rename(fresh.path(), &dir) {
             Ok(()) => {
@@ -44,7 +49,7 @@ impl Bundle {
                 let _ = fresh.keep();
             }
             // Another worker on this cache got there first.
-            Err(e) if self.verify(&dir)? => drop(e),
+            Err(e) if self.verify(&dir) => drop(e),
             Err(e) => return Err(BundleError::io(&dir, e)),
         }
         Ok(dir.join(MAIN_SCENE))
@@ -53,9 +58,9 @@ impl Bundle {
     /// Does `dir` hold this bundle: a real directory whose every file is a
     /// regular file, reached through real directories, with the right
     /// bytes? `false` if it is absent or anything differs.
-    fn verify(&self, dir: &Path) -> Result<bool, BundleError> {
+    fn verify(&self, dir: &Path) -> bool {
         if !is_real_dir(dir) {
-            return Ok(false);
+            return false;
         }
         let scene = sha256_hex(self.contents.scene.as_bytes());
         let files = std::iter::once((MAIN_SCENE, &scene)).chain(
@@ -67,10 +72,10 @@ impl Bundle {
         for (path, sha) in files {
             match read_regular(dir, path) {
                 Some(bytes) if sha256_hex(&bytes) == *sha => {}
-                _ => return Ok(false),
+                _ => return false,
             }
         }
-        Ok(true)
+        true
     }
 }
 
