@@ -64,6 +64,9 @@ fn say(n: Notice) {
         Notice::Joined { node, client } => {
             format!("worker {} joined as client {}", node.id, client.0)
         }
+        Notice::Finished { node, client } => {
+            format!("worker {} (client {}) finished", node.id, client.0)
+        }
         Notice::Left { node, client, why } => match client {
             Some(c) => format!(
                 "worker {} (client {}) left: {why}; its pieces go back to the pool",

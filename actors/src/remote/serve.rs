@@ -54,6 +54,13 @@ pub enum Notice {
         /// Its client's id.
         client: ClientId,
     },
+    /// A worker's client said `Bye` at the job's end and its connection closed.
+    Finished {
+        /// The worker.
+        node: NodeId,
+        /// Its client.
+        client: ClientId,
+    },
     /// A worker left or was dropped, and why.
     Left {
         /// The worker.
@@ -139,6 +146,8 @@ struct Conn {
     link: Link,
     node: NodeId,
     client: Arc<Mutex<Option<ClientId>>>,
+    /// Its client has said `Bye`.
+    finished: bool,
 }
 
 struct Router {
@@ -182,7 +191,16 @@ impl Router {
             accepted: self.accepted,
         });
         let client = Arc::new(Mutex::new(None));
-        self.conns.insert(conn, Conn { link, node, client });
+        let finished = false;
+        self.conns.insert(
+            conn,
+            Conn {
+                link,
+                node,
+                client,
+                finished,
+            },
+        );
     }
 
     /// Forgets a connection, loses its client and closes it.
@@ -195,11 +213,15 @@ impl Router {
         }
         c.link.fail_pending();
         let client = *c.client.lock();
+        let peer = c.link.peer().clone();
+        tokio::spawn(async move { peer.close().await });
+        if let (Some(client), true) = (client, c.finished) {
+            let node = c.node;
+            return (self.cfg.notice)(Notice::Finished { node, client });
+        }
         if let Some(id) = client {
             self.server.do_send(LoseClient(id));
         }
-        let peer = c.link.peer().clone();
-        tokio::spawn(async move { peer.close().await });
         (self.cfg.notice)(Notice::Left {
             node: c.node,
             client,
@@ -216,12 +238,13 @@ impl Router {
     }
 
     fn message(&mut self, conn: ConnId, envelope: Envelope<Mail>) {
-        let Some(c) = self.conns.get(&conn) else {
+        let Some(c) = self.conns.get_mut(&conn) else {
             return;
         };
         let client = *c.client.lock();
         let fault = match envelope.body {
             Mail::Server(m) if client.is_some() && sender(&m) == client => {
+                c.finished |= matches!(m, ToServer::Bye { .. });
                 self.server.do_send(m);
                 None
             }
