@@ -172,7 +172,10 @@ fn malformed_connections_are_closed_and_the_render_goes_on() {
     }
     unknown_actor(&addr);
     let line = srv.wait_for("worker intruder left before joining");
-    assert!(line.contains("message for unknown actor Client(ClientId(99))"), "{line}");
+    assert!(
+        line.contains("message for unknown actor Client(ClientId(99))"),
+        "{line}"
+    );
     let _w2 = worker(&addr, "w2", dir.path(), &[], &[]);
     let (code, lines) = srv.finish();
     assert_eq!(code, Some(0), "{lines:#?}");

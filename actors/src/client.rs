@@ -12,11 +12,11 @@ use std::time::Duration;
 use actix::prelude::*;
 
 use crate::ambient::{AmbientStore, Drain, Finish, Flush, Incoming};
+pub use crate::link::{ClientExit, JoinVia, ServerLink};
 use crate::messages::{
     ClientId, Hello, Piece, PieceId, SharedLine, ToClient, ToRelay, ToServer, PROTOCOL_VERSION,
 };
 use crate::relay::Relay;
-pub use crate::link::{ClientExit, JoinVia, ServerLink};
 use crate::remote::{ActorName, Address, Mail};
 use crate::renderer::{PieceOutput, PieceRenderer};
 use crate::server::{Admit, Server};

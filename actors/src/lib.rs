@@ -32,9 +32,9 @@ pub mod worker;
 
 pub use assembly::FrameImage;
 pub use client::{Client, ClientConfig};
-pub use link::{ClientExit, JoinVia, ServerLink};
 pub use job::{Job, JobError, StrategyConfig};
 pub use layout::{BarSpan, Rect};
+pub use link::{ClientExit, JoinVia, ServerLink};
 pub use local::{run_local, LocalJob};
 pub use messages::{
     AmbientBatch, Blob, ClientId, LineAbove, Piece, PieceCounters, PieceId, PieceKind, PixelBlock,

@@ -170,14 +170,9 @@ pub fn render_farm(
     let keep = renderers.clone();
     renderers.truncate(local as usize);
     let out = match setup {
-        Some(setup) => super::listen::run_listening(
-            &farm.listen,
-            &job,
-            server,
-            renderers,
-            &client,
-            setup,
-        )?,
+        Some(setup) => {
+            super::listen::run_listening(&farm.listen, &job, server, renderers, &client, setup)?
+        }
         None => actix::System::new()
             .block_on(run_local(&job, server, renderers, &client))
             .map_err(|e| e.to_string())?,

@@ -6,7 +6,7 @@
 //! rpiece's counterpart is starting one rpiece per host by hand.
 
 use radfarm_actors::remote::{
-    serve, ActorName, Directory, Notice, NodeId, Secret, ServeConfig, TransportConfig,
+    serve, ActorName, Directory, NodeId, Notice, Secret, ServeConfig, TransportConfig,
 };
 use radfarm_actors::server::StartNow;
 use radfarm_actors::{Blob, ClientConfig, Job, JobOutput, LocalJob, ServerConfig};
@@ -96,8 +96,10 @@ pub fn run_listening(
     let actors = Directory::of([ActorName::Server, ActorName::Relay]);
     let mut transport = TransportConfig::new(node, secret, actors);
     transport.queue = 4096;
-    transport.heartbeat_timeout = super::worker::secs(args.heartbeat_timeout, "--heartbeat-timeout")?;
-    transport.heartbeat_interval = (transport.heartbeat_timeout / 6).max(std::time::Duration::from_millis(50));
+    transport.heartbeat_timeout =
+        super::worker::secs(args.heartbeat_timeout, "--heartbeat-timeout")?;
+    transport.heartbeat_interval =
+        (transport.heartbeat_timeout / 6).max(std::time::Duration::from_millis(50));
     let wait = args
         .wait_timeout
         .map(|s| super::worker::secs(s, "--wait-timeout"))

@@ -10,8 +10,8 @@ mod output;
 mod run;
 mod setup;
 pub mod simulate;
-mod worker;
 mod stats;
+mod worker;
 
 pub use args::{split_args, RenderArgs};
 pub use stats::{process_cpu_seconds, RenderStats};

@@ -197,7 +197,9 @@ pub fn render(
     let (images, counts, nonfinite) = if args.farm.strategy.is_some() {
         let replicas = client_renderers(args, ambient_list, &renderer)?;
         let setup = match args.farm.listen.listen {
-            Some(_) => Some(super::setup::JobSetup::new(args, ambient_list, &views, params)?.to_bytes()),
+            Some(_) => {
+                Some(super::setup::JobSetup::new(args, ambient_list, &views, params)?.to_bytes())
+            }
             None => None,
         };
         let r = render_farm(&args.farm, replicas, views.clone(), params, args.pj, setup)

@@ -145,9 +145,11 @@ impl JobSetup {
         let name = scene_file.to_string_lossy();
         let loaded = scene::parse_str_with(&text, &name, &opts, CommandPolicy::Refuse)
             .map_err(|e| e.to_string())?;
-        let mut renderer =
-            Renderer::new(loaded.scene, render_options(&args).map_err(|e| e.to_string())?)
-                .map_err(|e| e.to_string())?;
+        let mut renderer = Renderer::new(
+            loaded.scene,
+            render_options(&args).map_err(|e| e.to_string())?,
+        )
+        .map_err(|e| e.to_string())?;
         if args.ab > 0 {
             let p = super::ambient::params(&args, &[]).map_err(|e| e.to_string())?;
             renderer.set_ambient(p);

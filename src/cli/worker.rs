@@ -116,7 +116,8 @@ fn work(args: &WorkerArgs) -> Result<(), String> {
         .name
         .clone()
         .unwrap_or_else(|| format!("{}-{}", host_name(), std::process::id()));
-    let mut transport = TransportConfig::new(NodeId::new(name.clone()), secret, Directory::worker());
+    let mut transport =
+        TransportConfig::new(NodeId::new(name.clone()), secret, Directory::worker());
     transport.queue = 4096;
     transport.heartbeat_timeout = secs(args.heartbeat_timeout, "--heartbeat-timeout")?;
     transport.heartbeat_interval = (transport.heartbeat_timeout / 6).max(Duration::from_millis(50));

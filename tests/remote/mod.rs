@@ -148,9 +148,17 @@ pub fn server(out: &Path, extra: &[&str], env: &[(&str, &str)]) -> (Proc, String
 
 /// A worker named `name` for `addr`, caching in `dir`, with `extra` options.
 pub fn worker(addr: &str, name: &str, dir: &Path, extra: &[&str], env: &[(&str, &str)]) -> Proc {
-    let mut args: Vec<String> = ["worker", "--connect", addr, "--name", name, "--threads", "1"]
-        .map(String::from)
-        .to_vec();
+    let mut args: Vec<String> = [
+        "worker",
+        "--connect",
+        addr,
+        "--name",
+        name,
+        "--threads",
+        "1",
+    ]
+    .map(String::from)
+    .to_vec();
     args.push("--cache".into());
     args.push(dir.join(name).display().to_string());
     args.extend(extra.iter().map(|s| s.to_string()));

@@ -166,7 +166,12 @@ where
         match self {
             Address::Local(_) => f.write_str("Address::Local"),
             Address::Remote { link, actor } => {
-                write!(f, "Address::Remote({:?} on {:?})", actor, link.peer().conn())
+                write!(
+                    f,
+                    "Address::Remote({:?} on {:?})",
+                    actor,
+                    link.peer().conn()
+                )
             }
         }
     }

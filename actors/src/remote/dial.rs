@@ -207,7 +207,8 @@ impl Session<'_> {
             s = self.link.ask::<Blob>(ActorName::Node, Mail::Setup, timeout) => s,
             why = &mut self.down => return Ok(End::Lost(why.unwrap_or_default())),
         };
-        let setup = setup.map_err(|e| WorkerError::Setup(format!("no setup from the server: {e}")))?;
+        let setup =
+            setup.map_err(|e| WorkerError::Setup(format!("no setup from the server: {e}")))?;
         let renderer = match built {
             Some((b, r)) if *b == setup => r.clone(),
             _ => {
@@ -274,4 +275,27 @@ async fn route(
     };
     link.fail_pending();
     let _ = down.send(why);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::remote::{Directory, NodeId};
+
+    #[test]
+    fn backoff_doubles_to_its_cap_and_is_jittered_below_it() {
+        let t = TransportConfig::new(NodeId::new("w"), None, Directory::worker());
+        let cfg = WorkerConfig::new(t, ClientConfig::default());
+        for n in 0..40 {
+            let full = (cfg.backoff * 2u32.pow(n.min(16))).min(cfg.max_backoff);
+            let b = backoff(&cfg, n);
+            assert!(
+                b >= full / 2 && b <= full,
+                "try {n}: {b:?} not in [{:?}, {full:?}]",
+                full / 2
+            );
+        }
+        let draws: std::collections::HashSet<_> = (0..20).map(|_| backoff(&cfg, 5)).collect();
+        assert!(draws.len() > 1, "no jitter");
+    }
 }

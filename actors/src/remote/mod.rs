@@ -34,11 +34,11 @@ use parking_lot::RwLock;
 pub use address::{broadcast, Address, AskError, Link};
 pub use auth::{check_listen, AdmissionError, Secret, TOKEN_ENV};
 pub use connection::{ConnId, Event, Peer};
+pub use dial::{run_worker, WorkerConfig, WorkerError, WorkerReport};
 pub use error::TransportError;
 pub use frame::{encode_message, ActorName, Envelope, Mail, NodeId, DEFAULT_MAX_FRAME};
-pub use dial::{run_worker, WorkerConfig, WorkerError, WorkerReport};
-pub use serve::{serve, Notice, ServeConfig, Serving};
 pub use listener::{accept_stream, connect, connect_stream, Listener};
+pub use serve::{serve, Notice, ServeConfig, Serving};
 
 use crate::messages::PROTOCOL_VERSION;
 

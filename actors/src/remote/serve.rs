@@ -26,7 +26,7 @@ use tokio::sync::mpsc;
 
 use super::address::{Address, Link};
 use super::connection::{ConnId, Event};
-use super::frame::{ActorName, Envelope, Mail, NodeId};
+use super::frame::{encode, ActorName, Envelope, Mail, NodeId, Wire};
 use super::listener::Listener;
 use super::{TransportConfig, TransportError};
 use crate::messages::{Blob, ClientId, ToRelay, ToServer};
@@ -214,6 +214,14 @@ impl Router {
         c.link.fail_pending();
         let client = *c.client.lock();
         let peer = c.link.peer().clone();
+        if !peer.is_down() {
+            // Tell the worker why before closing (best effort).
+            if let Ok(f) = encode(&Wire::<()>::Refused {
+                reason: why.clone(),
+            }) {
+                let _ = peer.try_send_frame(f);
+            }
+        }
         tokio::spawn(async move { peer.close().await });
         if let (Some(client), true) = (client, c.finished) {
             let node = c.node;
