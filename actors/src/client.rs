@@ -17,9 +17,10 @@ use crate::messages::{
     ClientId, Hello, Piece, PieceId, SharedLine, ToClient, ToRelay, ToServer, PROTOCOL_VERSION,
 };
 use crate::relay::Relay;
-use crate::remote::{ActorName, Address, Mail};
+use crate::remote::Address;
 use crate::renderer::{PieceOutput, PieceRenderer};
-use crate::server::{Admit, Server};
+use crate::server::Server;
+
 use crate::stats::{wire_size, ClientStats};
 use crate::worker::{LineCache, Published, WorkDone, WorkItem, WorkerPool};
 
@@ -57,9 +58,6 @@ pub struct Kill;
 impl Message for Kill {
     type Result = ();
 }
-
-/// How long a join may take.
-const JOIN_TIMEOUT: Duration = Duration::from_secs(30);
 
 /// The client actor.
 pub struct Client<R: PieceRenderer> {
@@ -243,33 +241,16 @@ impl<R: PieceRenderer> Actor for Client<R> {
         };
         let slots = self.slots();
         let to = Address::Local(ctx.address().recipient());
-        let join = self.link.join.clone();
-        async move {
-            match join {
-                JoinVia::Local(server) => match server.send(Admit { hello, slots, to }).await {
-                    Ok(r) => r.map(|_| ()).map_err(|e| e.to_string()),
-                    Err(e) => Err(e.to_string()),
-                },
-                JoinVia::Remote(link) => link
-                    .ask::<Result<ClientId, String>>(
-                        ActorName::Server,
-                        Mail::Join { hello, slots },
-                        JOIN_TIMEOUT,
-                    )
-                    .await
-                    .unwrap_or_else(|e| Err(e.to_string()))
-                    .map(|_| ()),
-            }
-        }
-        .into_actor(self)
-        .map(|res, client, ctx| {
-            if let Err(e) = res {
-                tracing::error!("not admitted: {e}");
-                client.set_exit(ClientExit::NotAdmitted(e));
-                ctx.stop();
-            }
-        })
-        .wait(ctx);
+        crate::link::join(self.link.join.clone(), hello, slots, to)
+            .into_actor(self)
+            .map(|res, client, ctx| {
+                if let Err(e) = res {
+                    tracing::error!("not admitted: {e}");
+                    client.set_exit(ClientExit::NotAdmitted(e));
+                    ctx.stop();
+                }
+            })
+            .wait(ctx);
     }
 
     fn stopped(&mut self, _: &mut Context<Self>) {

@@ -5,12 +5,42 @@
 //! No Radiance counterpart (the paper's PVM render task found its master
 //! through PVM's task ids).
 
+use std::time::Duration;
+
 use actix::prelude::*;
 
-use crate::messages::{ToRelay, ToServer};
+use crate::messages::{ClientId, Hello, ToClient, ToRelay, ToServer};
 use crate::relay::Relay;
-use crate::remote::{ActorName, Address, Link};
-use crate::server::Server;
+use crate::remote::{ActorName, Address, Link, Mail};
+use crate::server::{Admit, Server};
+
+/// How long a join may take.
+const JOIN_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Asks to join `via`, with `to` as where the server's messages go (for a
+/// remote server, they go to the far end of the link instead).
+pub async fn join(
+    via: JoinVia,
+    hello: Hello,
+    slots: u32,
+    to: Address<ToClient>,
+) -> Result<(), String> {
+    match via {
+        JoinVia::Local(server) => match server.send(Admit { hello, slots, to }).await {
+            Ok(r) => r.map(|_| ()).map_err(|e| e.to_string()),
+            Err(e) => Err(e.to_string()),
+        },
+        JoinVia::Remote(link) => link
+            .ask::<Result<ClientId, String>>(
+                ActorName::Server,
+                Mail::Join { hello, slots },
+                JOIN_TIMEOUT,
+            )
+            .await
+            .unwrap_or_else(|e| Err(e.to_string()))
+            .map(|_| ()),
+    }
+}
 
 /// How a client asks to join.
 #[derive(Clone, Debug)]

@@ -68,6 +68,7 @@ pub enum Event<T> {
     },
 }
 
+#[derive(Debug)]
 enum Outbound {
     Frame(Bytes),
     Close,
@@ -96,15 +97,6 @@ impl<T> Clone for Peer<T> {
             tx: self.tx.clone(),
             down: self.down.clone(),
             _body: PhantomData,
-        }
-    }
-}
-
-impl std::fmt::Debug for Outbound {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        match self {
-            Outbound::Frame(b) => write!(f, "Frame({} bytes)", b.len()),
-            Outbound::Close => f.write_str("Close"),
         }
     }
 }

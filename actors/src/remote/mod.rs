@@ -1,6 +1,7 @@
-//! The transport under the remote actors (issue 7): framed, size-capped
-//! MessagePack over TCP, a handshake with version check and shared-secret
-//! admission, and heartbeats both ways.
+//! The actors across hosts (issue 7): framed, size-capped MessagePack over
+//! TCP, a handshake with version check and shared-secret admission,
+//! heartbeats both ways, one address type for actors here or there, and
+//! the two ends of the star (the listening server, the dialing workers).
 //!
 //! No Radiance counterpart: rpiece shares a picture file and a sync file
 //! over NFS; this replaces that with messages. Layout: [`frame`] the wire
@@ -8,11 +9,25 @@
 //! proofs and the listening rule; [`handshake`] the opening exchange;
 //! [`connection`] one admitted connection and its [`Peer`] handle;
 //! [`listener`] listening and dialing; [`watched`] when bytes last came;
-//! [`error`] why a connection ends.
-//! All of it runs on plain tokio tasks, never on an actix arbiter.
+//! [`error`] why a connection ends; [`address`] the [`Address`] with
+//! `tell` and `ask` (request ids, replies, timeouts) whether the actor is
+//! local or remote, and the encode-once [`broadcast`]; [`serve`] the
+//! server's router (admission into the job, the job's setup, routing to
+//! the server and relay, loss of a client whose connection goes down);
+//! [`dial`] a worker ([`run_worker`]: dial, setup, one `Client`, reconnect).
 //!
-//! Not here yet: reconnect with backoff, the rule for both sides dialing at
-//! once, and the actor addresses (`tell`/`ask`) built on top.
+//! Rules. Only workers dial; the server never does, so two sides never
+//! dial each other at once. A node is its id plus an incarnation drawn at
+//! start: a connection from a node id already connected replaces the old
+//! connection, whose client is lost at once (a restart is a new member).
+//! A connection down (closed, reset, or silent past the heartbeat timeout,
+//! as a SIGSTOPped process is) loses its client at once and its pieces go
+//! back to the pool. A worker whose connection drops before the job's end
+//! dials again with a bounded, jittered exponential backoff and joins as a
+//! new client. Any malformed frame, a message for an actor this node does
+//! not host, or a message speaking for another client closes that one
+//! connection. Every connection's reader and writer, and the routers, run
+//! on a tokio runtime of their own, never on an actix arbiter thread.
 
 pub mod address;
 pub mod auth;
