@@ -206,3 +206,37 @@ fn unknown_actor(addr: &str) {
         }
     });
 }
+
+#[test]
+fn listening_beyond_loopback_needs_a_secret_and_bad_addresses_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.hdr").display().to_string();
+    let mut args = remote::scene_args();
+    args.extend(["--listen", "0.0.0.0:0", "--clients", "0", "-o", &out].map(String::from));
+    let (code, lines) = remote::Proc::start(&args, &[]).finish();
+    assert_eq!(code, Some(1), "{lines:#?}");
+    assert!(
+        lines.iter().any(|l| l.contains(
+            "refusing to listen on 0.0.0.0:0 without a shared secret: \
+             set RADFARM_TOKEN or --token-file, or pass --insecure"
+        )),
+        "{lines:#?}"
+    );
+    let n = args.len();
+    args[n - 5] = "no-such-address".into();
+    let (code, lines) = remote::Proc::start(&args, &[]).finish();
+    assert_eq!(code, Some(1), "{lines:#?}");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("bad --listen address \"no-such-address\"")),
+        "{lines:#?}"
+    );
+    let argv = ["worker", "--connect", "no-such-address"].map(String::from);
+    let (code, lines) = remote::Proc::start(&argv, &[]).finish();
+    assert_eq!(code, Some(1), "{lines:#?}");
+    assert!(
+        lines[0].starts_with("render worker: bad --connect address \"no-such-address\""),
+        "{lines:#?}"
+    );
+}

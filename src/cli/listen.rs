@@ -118,10 +118,11 @@ pub fn run_listening(
         local_clients: local.len() as u32,
         notice: Arc::new(say),
     };
-    actix::System::new().block_on(async move {
+    let handle = rt.handle().clone();
+    let out = actix::System::new().block_on(async move {
         let started = LocalJob::start(job, server, local, client).map_err(|e| e.to_string())?;
         let (srv, relay) = (started.handle.server.clone(), started.handle.relay.clone());
-        let serving = serve(rt.handle(), cfg, srv.clone(), relay)
+        let serving = serve(&handle, cfg, srv.clone(), relay)
             .await
             .map_err(|e| format!("cannot listen on {listen}: {e}"))?;
         eprintln!("render: listening on {}", serving.addr);
@@ -133,7 +134,9 @@ pub fn run_listening(
         }
         let out = started.finish().await.map_err(|e| e.to_string());
         drop(serving);
-        rt.shutdown_background();
         out
-    })
+    });
+    // Not dropped inside the actix system, which is an async context.
+    rt.shutdown_background();
+    out
 }

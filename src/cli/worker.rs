@@ -111,6 +111,15 @@ pub fn run(argv: &[String]) -> i32 {
 }
 
 fn work(args: &WorkerArgs) -> Result<(), String> {
+    use std::net::ToSocketAddrs;
+    let bad = |why: String| format!("bad --connect address \"{}\": {why}", args.connect);
+    let resolved = args
+        .connect
+        .to_socket_addrs()
+        .map_err(|e| bad(e.to_string()))?;
+    if resolved.count() == 0 {
+        return Err(bad("it resolves to no address".into()));
+    }
     let secret = Secret::from_env_or_file(args.token_file.as_deref()).map_err(|e| e.to_string())?;
     let name = args
         .name

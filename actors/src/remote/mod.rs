@@ -37,6 +37,7 @@ pub mod error;
 pub mod frame;
 pub mod handshake;
 pub mod listener;
+pub mod notice;
 pub mod serve;
 pub mod watched;
 

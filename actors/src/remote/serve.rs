@@ -28,74 +28,11 @@ use super::address::{Address, Link};
 use super::connection::{ConnId, Event};
 use super::frame::{encode, ActorName, Envelope, Mail, NodeId, Wire};
 use super::listener::Listener;
-use super::{TransportConfig, TransportError};
+pub use super::notice::{Notice, ServeConfig};
+use super::TransportError;
 use crate::messages::{Blob, ClientId, ToRelay, ToServer};
 use crate::relay::Relay;
 use crate::server::{Admit, GetStatus, LoseClient, Server};
-
-/// What the router reports to whoever runs it (the `render` command
-/// prints these on standard error).
-#[derive(Clone, Debug)]
-pub enum Notice {
-    /// A worker's connection was admitted; `accepted` counts every
-    /// connection admitted so far.
-    Connected {
-        /// The worker.
-        node: NodeId,
-        /// Where from.
-        conn: ConnId,
-        /// Connections admitted so far.
-        accepted: u64,
-    },
-    /// A worker's client joined the job.
-    Joined {
-        /// The worker.
-        node: NodeId,
-        /// Its client's id.
-        client: ClientId,
-    },
-    /// A worker's client said `Bye` at the job's end and its connection closed.
-    Finished {
-        /// The worker.
-        node: NodeId,
-        /// Its client.
-        client: ClientId,
-    },
-    /// A worker left or was dropped, and why.
-    Left {
-        /// The worker.
-        node: NodeId,
-        /// Its client, if it had joined.
-        client: Option<ClientId>,
-        /// Why.
-        why: String,
-    },
-    /// A connection failed its handshake.
-    Refused {
-        /// Where it came from.
-        addr: SocketAddr,
-        /// Why.
-        why: String,
-    },
-    /// No worker is left and there are no local clients: the job waits.
-    NoWorkers,
-}
-
-/// How the server side listens.
-pub struct ServeConfig {
-    /// The transport settings (a server directory: server and relay).
-    pub transport: TransportConfig,
-    /// Where to listen.
-    pub listen: SocketAddr,
-    /// Allow listening beyond loopback without a secret.
-    pub insecure: bool,
-    /// The job's setup, sent to each worker that asks (opaque here).
-    pub setup: Blob,
-    /// Clients of this process (with none, the last worker leaving is reported).
-    pub local_clients: u32,
-    /// Where notices go.
-    pub notice: Arc<dyn Fn(Notice) + Send + Sync>,
-}
 
 /// A listening server side. Dropping it stops accepting and routing.
 pub struct Serving {
@@ -127,6 +64,7 @@ pub async fn serve(
         .await
         .map_err(|e| TransportError::Io(std::io::Error::other(e)))?;
     let (listener, events) = bound?;
+    let (joins, joins_rx) = mpsc::unbounded_channel();
     let router = Router {
         cfg,
         server,
@@ -134,11 +72,12 @@ pub async fn serve(
         conns: HashMap::new(),
         by_node: HashMap::new(),
         accepted: 0,
+        joins,
     };
     Ok(Serving {
         addr: listener.local_addr(),
         _listener: listener,
-        router: rt.spawn(router.run(events)),
+        router: rt.spawn(router.run(events, joins_rx)),
     })
 }
 
@@ -148,6 +87,19 @@ struct Conn {
     client: Arc<Mutex<Option<ClientId>>>,
     /// Its client has said `Bye`.
     finished: bool,
+    /// A join is under way: server and relay mail waits in `held`.
+    joining: bool,
+    held: Vec<Envelope<Mail>>,
+}
+
+/// Messages a connection may send while its join is under way.
+const MAX_HELD: usize = 1024;
+
+/// A join's outcome, from its task back to the router.
+struct JoinDone {
+    conn: ConnId,
+    id: u64,
+    result: Result<ClientId, String>,
 }
 
 struct Router {
@@ -157,11 +109,26 @@ struct Router {
     conns: HashMap<ConnId, Conn>,
     by_node: HashMap<String, ConnId>,
     accepted: u64,
+    joins: mpsc::UnboundedSender<JoinDone>,
 }
 
 impl Router {
-    async fn run(mut self, mut events: mpsc::Receiver<Event<Mail>>) {
-        while let Some(event) = events.recv().await {
+    async fn run(
+        mut self,
+        mut events: mpsc::Receiver<Event<Mail>>,
+        mut joins: mpsc::UnboundedReceiver<JoinDone>,
+    ) {
+        loop {
+            let event = tokio::select! {
+                e = events.recv() => match e {
+                    Some(e) => e,
+                    None => break,
+                },
+                Some(j) = joins.recv() => {
+                    self.joined(j);
+                    continue;
+                }
+            };
             match event {
                 Event::Up(peer) => self.up(Link::new(peer)),
                 Event::Message { conn, envelope } => self.message(conn, envelope),
@@ -191,16 +158,15 @@ impl Router {
             accepted: self.accepted,
         });
         let client = Arc::new(Mutex::new(None));
-        let finished = false;
-        self.conns.insert(
-            conn,
-            Conn {
-                link,
-                node,
-                client,
-                finished,
-            },
-        );
+        let conn_state = Conn {
+            link,
+            node,
+            client,
+            finished: false,
+            joining: false,
+            held: Vec::new(),
+        };
+        self.conns.insert(conn, conn_state);
     }
 
     /// Forgets a connection, loses its client and closes it.
@@ -250,6 +216,14 @@ impl Router {
             return;
         };
         let client = *c.client.lock();
+        if c.joining && matches!(envelope.body, Mail::Server(_) | Mail::Relay(_)) {
+            // Sent after the server's `Welcome`, before the join's answer.
+            if c.held.len() < MAX_HELD {
+                c.held.push(envelope);
+                return;
+            }
+            return self.drop_conn(conn, "too many messages while joining".into());
+        }
         let fault = match envelope.body {
             Mail::Server(m) if client.is_some() && sender(&m) == client => {
                 c.finished |= matches!(m, ToServer::Bye { .. });
@@ -281,17 +255,17 @@ impl Router {
 
     /// Runs a request on its own task and replies on the connection.
     fn request(&mut self, conn: ConnId, id: u64, body: Mail) -> Option<&'static str> {
-        let c = &self.conns[&conn];
+        let joins = self.joins.clone();
+        let c = self.conns.get_mut(&conn).expect("a known connection");
         let (link, slot) = (c.link.clone(), c.client.clone());
         let (server, relay) = (self.server.clone(), self.relay.clone());
         let own = *slot.lock();
         let setup = self.cfg.setup.clone();
-        let notice = self.cfg.notice.clone();
-        let node = c.node.clone();
         let joined = slot.lock().is_some();
         match &body {
-            Mail::Join { .. } if joined => return Some("a second join"),
-            Mail::Join { .. } | Mail::Setup | Mail::Status => {}
+            Mail::Join { .. } if joined || c.joining => return Some("a second join"),
+            Mail::Join { .. } => c.joining = true,
+            Mail::Setup | Mail::Status => {}
             Mail::Server(m) if joined && sender(m) == own => {}
             Mail::Relay(m) if joined && relay_sender(m) == own => {}
             _ => return Some("a request a worker may not make"),
@@ -303,19 +277,12 @@ impl Router {
                         link: link.clone(),
                         actor: ActorName::Node,
                     };
-                    let r = match server.send(Admit { hello, slots, to }).await {
+                    let result = match server.send(Admit { hello, slots, to }).await {
                         Ok(r) => r.map_err(|e| e.to_string()),
                         Err(e) => Err(e.to_string()),
                     };
-                    if let Ok(client) = r {
-                        *slot.lock() = Some(client);
-                        if link.peer().is_down() {
-                            server.do_send(LoseClient(client));
-                        } else {
-                            notice(Notice::Joined { node, client });
-                        }
-                    }
-                    reply(&r)
+                    let _ = joins.send(JoinDone { conn, id, result });
+                    return;
                 }
                 Mail::Setup => reply(&setup),
                 // An actor that is gone gives no answer: the ask times out.
@@ -341,6 +308,33 @@ impl Router {
             }
         });
         None
+    }
+
+    /// A join's outcome: the connection's client is known from now on,
+    /// the worker is answered, and what it sent meanwhile is routed.
+    fn joined(&mut self, j: JoinDone) {
+        let Some(c) = self.conns.get_mut(&j.conn) else {
+            // The connection went down while joining.
+            if let Ok(client) = j.result {
+                self.server.do_send(LoseClient(client));
+            }
+            return;
+        };
+        c.joining = false;
+        if let Ok(client) = j.result {
+            *c.client.lock() = Some(client);
+            let node = c.node.clone();
+            (self.cfg.notice)(Notice::Joined { node, client });
+        }
+        match reply(&j.result) {
+            Ok(body) => {
+                let _ = c.link.send(ActorName::Node, Mail::Reply { id: j.id, body });
+            }
+            Err(e) => tracing::error!("cannot encode an answer: {e}"),
+        }
+        for envelope in std::mem::take(&mut c.held) {
+            self.message(j.conn, envelope);
+        }
     }
 }
 
