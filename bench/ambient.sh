@@ -14,68 +14,32 @@
 # (d) threads: --threads 2 against --threads 1, wall time ratio.
 # rpict's -lw default is 1e-4 (rpict -defaults), radfarm's 1e-3: every run
 # here passes -lw 1e-4 to both. Times include loading (and oconv for rpict).
-# REUSE_REF=1 keeps the references of an earlier run (target/bench/ambient).
+# The references are made once and cached (lib.sh `reference`, shared with
+# bench/run.sh full); BENCH_FRESH_REF=1 makes them again.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-cd "$root"
-eval "$(bash ../shared/tools/radiance-peer target/radiance)"
-cargo build --release -q
-render=$root/target/release/render
-work=$root/target/bench/ambient
-mkdir -p "$work"
+. "$(dirname "$0")/lib.sh"
+bench_setup ambient release
 
 REF=${REF:-"-ab 2 -ad 1024 -as 256 -aa .1 -ar 128"}
 SETTINGS=("-ab 1 -ad 128 -as 32 -aa .3" "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
-common="-lw 1e-4"
 scenes=(cornell:front conference:overview)
+fig() { figure "$@"; }
+cmp() { compare_ref "$@"; }
+rays() { json_get "$1" "rays.$2"; }
 
-now() { date +%s.%N; }
-# fig FILE KEY: a figure of a `render compare` output.
-fig() { awk -v k="$2" '$1 == k { print $2 }' "$1"; }
-# cmp TEST REF OUT: compare after box reduction to 128x128.
-cmp() { "$render" compare "$1" "$2" --reduce 128 > "$3"; }
-# ours SCENE VIEW OUT.hdr OPTIONS...: radfarm, prints the wall time.
-ours() {
-  local scene=$1 view=$2 out=$3; shift 3
-  local dir=$root/scenes/$scene s e
-  s=$(now)
-  "$render" "$dir/$scene.rad" $common "$@" -vf "$dir/$view.vf" -o "$out" --stats "${out%.hdr}.json"
-  e=$(now); echo "$e - $s" | bc -l
-}
-# theirs SCENE VIEW OUT.hdr OPTIONS...: oconv + rpict, prints the wall time.
-theirs() {
-  local scene=$1 view=$2 out=$3; shift 3
-  local dir=$root/scenes/$scene s e
-  s=$(now)
-  (cd "$dir" && oconv "$scene.rad" > "$work/$scene.oct" &&
-    rpict $common "$@" -vf "$view.vf" "$work/$scene.oct" > "$out")
-  e=$(now); echo "$e - $s" | bc -l
-}
-rays() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['rays'][sys.argv[2]])" "$1" "$2"; }
-
-echo "(a) references: $REF -x 256 -y 256 -ps 1 (radfarm halves on 2 threads)"
+echo "(a) references: $REF -x 256 -y 256 -ps 1 (radfarm halves on every core)"
 printf '%-11s %-28s %9s %9s %8s\n' scene comparison mean_rel rel_rmse time_s
+declare -A ref
 for spec in "${scenes[@]}"; do
   scene=${spec%%:*}; view=${spec##*:}
-  if [ "${REUSE_REF:-0}" = 1 ] && [ -f "$work/$scene-refrpict.txt" ]; then
-    for c in halves:"half seed 1 vs half seed 2" refrpict:"rpict ref vs radfarm ref"; do
-      f=$work/$scene-${c%%:*}.txt
-      printf '%-11s %-28s %9s %9s %8s\n' "$scene" "${c#*:}" "$(fig "$f" mean_rel_error)" \
-        "$(fig "$f" rel_rmse)" "(reused)"
-    done
-    continue
-  fi
-  t1=$(ours "$scene" "$view" "$work/$scene-ref1.hdr" $REF -x 256 -y 256 -ps 1 --seed 1 --threads 2)
-  t2=$(ours "$scene" "$view" "$work/$scene-ref2.hdr" $REF -x 256 -y 256 -ps 1 --seed 2 --threads 2)
-  pcomb -s .5 "$work/$scene-ref1.hdr" -s .5 "$work/$scene-ref2.hdr" > "$work/$scene-ref.hdr"
-  tr=$(theirs "$scene" "$view" "$work/$scene-ref-rpict.hdr" $REF -x 256 -y 256 -ps 1)
-  cmp "$work/$scene-ref1.hdr" "$work/$scene-ref2.hdr" "$work/$scene-halves.txt"
-  cmp "$work/$scene-ref-rpict.hdr" "$work/$scene-ref.hdr" "$work/$scene-refrpict.txt"
+  ref[$scene]=$(reference "$scene" "$view" "$REF -x 256 -y 256 -ps 1")
+  d=$(dirname "${ref[$scene]}")
+  read -r t1 t2 tr < "$d/times.txt"
   printf '%-11s %-28s %9s %9s %8.1f\n' "$scene" "half seed 1 vs half seed 2" \
-    "$(fig "$work/$scene-halves.txt" mean_rel_error)" "$(fig "$work/$scene-halves.txt" rel_rmse)" \
+    "$(fig "$d/halves.txt" mean_rel_error)" "$(fig "$d/halves.txt" rel_rmse)" \
     "$(echo "$t1 + $t2" | bc -l)"
   printf '%-11s %-28s %9s %9s %8.1f\n' "$scene" "rpict ref vs radfarm ref" \
-    "$(fig "$work/$scene-refrpict.txt" mean_rel_error)" "$(fig "$work/$scene-refrpict.txt" rel_rmse)" "$tr"
+    "$(fig "$d/rpict.txt" mean_rel_error)" "$(fig "$d/rpict.txt" rel_rmse)" "$tr"
 done
 
 echo
@@ -88,8 +52,8 @@ for spec in "${scenes[@]}"; do
     set_=${SETTINGS[$k]}
     to=$(ours "$scene" "$view" "$work/$scene-s$k.hdr" $set_ -x 256 -y 256 --threads 1)
     tp=$(theirs "$scene" "$view" "$work/$scene-s$k-rpict.hdr" $set_ -x 256 -y 256)
-    cmp "$work/$scene-s$k.hdr" "$work/$scene-ref.hdr" "$work/$scene-s$k.txt"
-    cmp "$work/$scene-s$k-rpict.hdr" "$work/$scene-ref.hdr" "$work/$scene-s$k-rpict.txt"
+    cmp "$work/$scene-s$k.hdr" "${ref[$scene]}" "$work/$scene-s$k.txt"
+    cmp "$work/$scene-s$k-rpict.hdr" "${ref[$scene]}" "$work/$scene-s$k-rpict.txt"
     printf '%-11s %-30s %8.2f %8.2f %8s %8s %8s %8s %6.2f\n' "$scene" "$set_" "$to" "$tp" \
       "$(fig "$work/$scene-s$k.txt" mean_rel_error)" "$(fig "$work/$scene-s$k-rpict.txt" mean_rel_error)" \
       "$(fig "$work/$scene-s$k.txt" rel_rmse)" "$(fig "$work/$scene-s$k-rpict.txt" rel_rmse)" \
@@ -102,7 +66,7 @@ echo "(c) the cache pays: conference, -ab 2 -ad 32 -as 8, 256x256 -ps 1, single 
 printf '%-22s %12s %12s %8s %9s %9s\n' run rays_total rays_ambient time_s mean_rel rel_rmse
 for aa in .2 0; do
   t=$(ours conference overview "$work/cache-aa$aa.hdr" -ab 2 -ad 32 -as 8 -aa $aa -x 256 -y 256 -ps 1 --threads 1)
-  cmp "$work/cache-aa$aa.hdr" "$work/conference-ref.hdr" "$work/cache-aa$aa.txt"
+  cmp "$work/cache-aa$aa.hdr" "${ref[conference]}" "$work/cache-aa$aa.txt"
   printf '%-22s %12s %12s %8.2f %9s %9s\n' "-aa $aa" "$(rays "$work/cache-aa$aa.json" total)" \
     "$(rays "$work/cache-aa$aa.json" ambient)" "$t" \
     "$(fig "$work/cache-aa$aa.txt" mean_rel_error)" "$(fig "$work/cache-aa$aa.txt" rel_rmse)"

@@ -6,6 +6,14 @@
 #   rpict_image SCENE VIEW OUT "OPTS" [rpict args...]  # prints rpict's rays
 #   figure FILE KEY            # one figure of `render compare`'s report
 #   json_get FILE a.b          # one value of a --stats file
+#   ours SCENE VIEW OUT.hdr OPTS...    # radfarm (+ OUT.json stats); prints seconds
+#   theirs SCENE VIEW OUT.hdr OPTS...  # oconv + rpict; prints seconds
+#   rtrace_image SCENE VIEW OUT.hdr N OPTS...  # vwrays | rtrace -n N; prints seconds
+#   compare_ref TEST REF OUT.txt       # render compare after reduction to 128
+#   reference SCENE VIEW "OPTS"        # cached converged reference; prints its path
+#   median X...                        # the median of numbers
+# $common holds options given to every radfarm, rpict and rtrace run
+# (default -lw 1e-4: rpict's default minimum weight; radfarm's is 1e-3).
 
 # cd to the repository root, put Radiance's programs on PATH, build our
 # render (the release profile if $2 is "release", else dev: the images do
@@ -49,4 +57,92 @@ json_get() {
 v=json.load(open(sys.argv[1]))
 for k in sys.argv[2].split('.'): v=v[k]
 print(v)" "$1" "$2"
+}
+
+common=${common:-"-lw 1e-4"}
+
+now() { date +%s.%N; }
+# since START: seconds from START (a `now` value) to now.
+since() { awk -v s="$1" -v e="$(now)" 'BEGIN { printf "%.3f\n", e - s }'; }
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+
+# ours SCENE VIEW OUT.hdr OPTIONS...: radfarm on scenes/SCENE/SCENE.rad
+# from VIEW.vf, statistics in OUT.json; prints the wall time (loading included).
+ours() {
+  local scene=$1 view=$2 out=$3 s; shift 3
+  local dir=$root/scenes/$scene
+  s=$(now)
+  # shellcheck disable=SC2086
+  "$render" "$dir/$scene.rad" $common "$@" -vf "$dir/$view.vf" -o "$out" --stats "${out%.hdr}.json"
+  since "$s"
+}
+
+# theirs SCENE VIEW OUT.hdr OPTIONS...: oconv + rpict; prints the wall time.
+theirs() {
+  local scene=$1 view=$2 out=$3 s; shift 3
+  local dir=$root/scenes/$scene
+  s=$(now)
+  # shellcheck disable=SC2086
+  (cd "$dir" && oconv "$scene.rad" > "$out.oct" &&
+    rpict $common "$@" -vf "$view.vf" "$out.oct" > "$out")
+  since "$s"
+}
+
+# rtrace_image SCENE VIEW OUT.hdr N OPTIONS...: oconv, then every pixel's
+# ray from vwrays through `rtrace -n N` and back into a picture, as
+# Radiance users render on N cores; -x/-y in OPTIONS size the view. Prints
+# the wall time.
+rtrace_image() {
+  local scene=$1 view=$2 out=$3 n=$4 s x=512 y=512 a; shift 4
+  local dir=$root/scenes/$scene opts=()
+  while [ $# -gt 0 ]; do
+    case $1 in
+      -x) x=$2; shift 2 ;;
+      -y) y=$2; shift 2 ;;
+      *) opts+=("$1"); shift ;;
+    esac
+  done
+  s=$(now)
+  # shellcheck disable=SC2086
+  (cd "$dir" && oconv "$scene.rad" > "$out.oct" &&
+    a=$(vwrays -d -vf "$view.vf" -x "$x" -y "$y" |
+      awk '{ for (i = 1; i < NF; i++) r[$i] = $(i + 1) } END { print "-y", r["-y"], "+x", r["-x"] }') &&
+    vwrays -ff -vf "$view.vf" -x "$x" -y "$y" |
+    rtrace -n "$n" $common "${opts[@]}" -h- -ff -ov "$out.oct" |
+    pvalue -r -df -h $a > "$out")
+  since "$s"
+}
+
+# compare_ref TEST REF OUT.txt: `render compare` after box reduction to 128.
+compare_ref() { "$render" compare "$1" "$2" --reduce 128 > "$3"; }
+
+# reference SCENE VIEW "OPTS": a converged reference picture, made once and
+# kept in target/bench-cache under a key of the scene's files, the view and
+# the options: radfarm (all cores) as two halves with --seed 1 and 2,
+# averaged with pcomb; and rpict at the same options. Beside it: halves.txt
+# (half against half: the reference's own noise), rpict.txt (rpict's
+# picture against it) and times.txt (seconds: half 1, half 2, rpict).
+# Prints the reference's path. BENCH_FRESH_REF=1 makes it again.
+reference() {
+  local scene=$1 view=$2 opts=$3 key dir t1 t2 tr
+  key=$( (cat "$root/scenes/$scene"/*.rad "$root/scenes/$scene/$view.vf"
+    echo "$opts $common v1") | sha256sum | cut -c1-16)
+  dir=$root/target/bench-cache/ref-$scene-$view-$key
+  if [ ! -f "$dir/ref.hdr" ] || [ "${BENCH_FRESH_REF:-0}" = 1 ]; then
+    mkdir -p "$dir"
+    echo "$scene $view: $opts $common (radfarm --seed 1 and 2, averaged; rpict)" > "$dir/command.txt"
+    # shellcheck disable=SC2086
+    t1=$(ours "$scene" "$view" "$dir/half1.hdr" $opts --seed 1)
+    # shellcheck disable=SC2086
+    t2=$(ours "$scene" "$view" "$dir/half2.hdr" $opts --seed 2)
+    # shellcheck disable=SC2086
+    tr=$(theirs "$scene" "$view" "$dir/rpict.hdr" $opts)
+    rm -f "$dir/rpict.hdr.oct"
+    compare_ref "$dir/half1.hdr" "$dir/half2.hdr" "$dir/halves.txt"
+    pcomb -s .5 "$dir/half1.hdr" -s .5 "$dir/half2.hdr" > "$dir/ref.tmp.hdr"
+    compare_ref "$dir/rpict.hdr" "$dir/ref.tmp.hdr" "$dir/rpict.txt"
+    echo "$t1 $t2 $tr" > "$dir/times.txt"
+    mv "$dir/ref.tmp.hdr" "$dir/ref.hdr"
+  fi
+  echo "$dir/ref.hdr"
 }

@@ -244,7 +244,7 @@ fn a_cost_map_feeds_the_simulator() {
     assert!(s.status.success(), "{}", stderr(&s));
     let table = String::from_utf8_lossy(&s.stdout).into_owned();
     let rows: Vec<&str> = table.lines().skip(1).collect();
-    assert_eq!(rows.len(), 2 * 12, "{table}");
+    assert_eq!(rows.len(), 2 * 14, "{table}");
     for row in rows {
         let f: Vec<&str> = row.split_whitespace().collect();
         let (clients, speedup): (f64, f64) = (f[1].parse().unwrap(), f[2].parse().unwrap());

@@ -7,8 +7,8 @@
 //! every window) are not in the map, so window speedups here are upper
 //! bounds. Static is simulated with uniform bars, with each estimate the
 //! render stored in the map (5 and 20 random primary rays per bar, counted
-//! as rays `r` or intersections `i`; `+lb` with load balancing), and as
-//! "optimum" with each bar's exact cost.
+//! as rays `r` or intersections `i`), and as "optimum" with each bar's
+//! exact cost; each partition without and with (`+lb`) load balancing.
 
 use crate::costmap::CostMapFile;
 use crate::farm::actor_bars;
@@ -101,13 +101,17 @@ pub fn run(argv: &[String]) -> i32 {
                 },
             )
         };
-        let mut strategies = vec![stat("static-uniform", &vec![1.0; bars.len()], false)];
+        let mut partitions = vec![("static-uniform".to_string(), vec![1.0; bars.len()])];
         for e in &file.estimates {
             let name = format!("static-{}{}", e.rays_per_bar, &e.by[..1]);
-            strategies.push(stat(&name, &e.costs, false));
-            strategies.push(stat(&format!("{name}+lb"), &e.costs, true));
+            partitions.push((name, e.costs.clone()));
         }
-        strategies.push(stat("static-optimum", &exact, false));
+        partitions.push(("static-optimum".to_string(), exact.clone()));
+        let mut strategies = Vec::new();
+        for (name, costs) in &partitions {
+            strategies.push(stat(name, costs, false));
+            strategies.push(stat(&format!("{name}+lb"), costs, true));
+        }
         strategies.push(("scanbar".to_string(), StrategyConfig::Scanbar));
         for &n in &args.windows {
             let order = WindowOrder::Backward;

@@ -1,0 +1,325 @@
+#!/usr/bin/env python3
+"""BENCHMARKS.md from the CSV files of bench/run.sh, and its checker.
+
+    bench/report.py write OUT_DIR BENCHMARKS.md   # tables, headline figures
+    bench/report.py check OUT_DIR BENCHMARKS.md   # exit 1 if anything is missing
+
+The paper's figures are those of Villatoro, Nebro and Fernandez,
+"Distributed implementation of Radiance using PVM", section 7 (scene 2,
+the conference room, where the paper gives it; scene 1 otherwise).
+"""
+import csv
+import math
+import os
+import re
+import sys
+
+# The paper's Tables 2 to 6 and its animation figures.
+PAPER_T2 = {64: (146.96, 13.14, 97.961, 6.535), 1024: (174.40, 11.88, 96.956, 6.407),
+            4096: (177.72, 12.30, 97.969, 6.706)}  # scene 1: rays M and hours, off then on
+PAPER_T3 = {"uniform": (1.30, 2.45, 4.66), "5r": (1.99, 3.96, 6.01), "5i": (2.08, 3.96, 7.25),
+            "20r": (2.09, 3.60, 6.22), "20i": (2.02, 3.89, 6.98), "optimum": (2.07, 4.01, 7.37)}
+PAPER_T4 = {1: (27.2, 1.0), 2: (27.1, 2.12), 4: (27.2, 4.00), 8: (27.2, 7.43)}  # scene 2
+PAPER_T5 = {1: (27.2, 1.0), 2: (27.2, 1.76), 4: (27.2, 3.96), 8: (27.2, 7.62)}  # scene 2
+PAPER_T6 = {2: (2.02, 2.02, 2.05, 2.02, 1.99), 4: (2.44, 3.81, 4.03, 3.96, 3.54),
+            8: (2.64, 6.44, 6.87, 7.14, 6.48)}  # scene 2, windows 4 16 64 256 1024
+PAPER_T6_WINDOWS = (4, 16, 64, 256, 1024)
+PARTITION_NAMES = {"uniform": "Uniform", "5r": "Estim.5a (5 rays, counting rays)",
+                   "5i": "Estim.5b (5 rays, counting intersections)",
+                   "20r": "Estim.20a (20 rays, counting rays)",
+                   "20i": "Estim.20b (20 rays, counting intersections)", "optimum": "Optimum"}
+TEXT_COLUMNS = {"scene", "comparison", "mode", "program", "setting", "share", "partition",
+                "balance", "source", "method", "figure", "target", "paper", "note"}
+SECTIONS = ["Headline figures", "References", "Error against time", "Table 2", "Tables 3 and 4",
+            "Table 5", "Table 6", "Animation", "Simulator output"]
+
+
+def read(out, name):
+    with open(os.path.join(out, name), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def meta(out):
+    m = {}
+    with open(os.path.join(out, "meta.txt")) as f:
+        for line in f:
+            k, _, v = line.rstrip("\n").partition("=")
+            m[k] = v
+    return m
+
+
+def num(v):
+    return float(v)
+
+
+def fmt(v, d=3):
+    if isinstance(v, str):
+        return v
+    if abs(v) >= 1e5:
+        return f"{v:,.0f}"
+    return f"{v:.{d}f}"
+
+
+def table(head, rows):
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(fmt(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def error_pairs(rows, scene, mode):
+    """(setting, ours, theirs) rows of one scene and mode, in setting order."""
+    ours = [r for r in rows if r["scene"] == scene and r["mode"] == mode and r["program"] == "radfarm"]
+    theirs = {r["setting"]: r for r in rows
+              if r["scene"] == scene and r["mode"] == mode and r["program"] != "radfarm"}
+    return [(o["setting"], o, theirs[o["setting"]]) for o in ours]
+
+
+def headline(out, m):
+    """Rows of (figure, measured, target, paper, note) and their CSV form."""
+    et = read(out, "error_time.csv")
+    scenes = list(dict.fromkeys(r["scene"] for r in et))
+    rows = []
+    for s in scenes:
+        pairs = error_pairs(et, s, "single")
+        ratios = [num(o["time_s"]) / num(t["time_s"]) for _, o, t in pairs]
+        le = sum(num(o["mean_rel"]) <= num(t["mean_rel"]) for _, o, t in pairs)
+        rows.append((f"{s}: radfarm time / rpict time, 1 thread, worst setting", max(ratios),
+                     "<= 0.7 at rpict's error", "-",
+                     f"radfarm's error <= rpict's at {le} of {len(pairs)} settings"))
+        pairs = error_pairs(et, s, "cores")
+        ratios = [num(o["time_s"]) / num(t["time_s"]) for _, o, t in pairs]
+        le = sum(num(o["mean_rel"]) <= num(t["mean_rel"]) for _, o, t in pairs)
+        rows.append((f"{s}: radfarm / rtrace -n {m['cores']} time, {m['cores']} cores, worst setting",
+                     max(ratios), "-", "-",
+                     f"radfarm's error <= rtrace's at {le} of {len(pairs)} settings"))
+        one = {r["setting"]: num(r["time_s"]) for r in et
+               if r["scene"] == s and r["program"] == "radfarm" and r["mode"] == "single"}
+        many = [r for r in et if r["scene"] == s and r["program"] == "radfarm" and r["mode"] == "cores"]
+        last = many[-1]
+        rows.append((f"{s}: radfarm {m['cores']} threads against 1 (at {last['setting']})",
+                     one[last["setting"]] / num(last["time_s"]), ">= 1.8", "-", "same run, interleaved"))
+    t2 = read(out, "table2.csv")
+    red = []
+    for n in sorted({int(r["windows"]) for r in t2}):
+        off, on = ([num(r["rays"]) for r in t2 if int(r["windows"]) == n and r["share"] == s][0]
+                   for s in ("off", "on"))
+        red.append(1 - on / off)
+    rows.append(("Table 2: fewer rays with sharing, 4 clients (least over window counts)",
+                 100 * min(red), ">= 40%", "33-45% (Table 2; the text says 55-65%)",
+                 "per window count: " + ", ".join(f"{100 * x:.1f}%" for x in red)))
+    sim = simulated(out)
+    for p, target, paper in ((8, ">= 7.7", "7.62 scanbar, 7.87 windows (scene 1)"), (64, ">= 56", "-")):
+        name, v = max(((k, s) for (k, c), s in sim.items() if c == p), key=lambda x: x[1])
+        rows.append((f"best strategy on {p} clients (simulated)", v, target, paper, name))
+    t4 = {(r["clients"], r["source"]): r for r in read(out, "table4.csv")}
+    rows.append(("static 5b + load balancing, 2 clients (measured)", num(t4[("2", "measured")]["speedup"]),
+                 "-", "2.12 (Table 4, scene 2)", "2 local clients of 1 thread against 1 thread"))
+    t5 = {(r["clients"], r["source"]): r for r in read(out, "table5.csv")}
+    rows.append(("scanbar, 2 clients (measured)", num(t5[("2", "measured")]["speedup"]), "-",
+                 "1.76 (Table 5, scene 2)", "2 local clients of 1 thread against 1 thread"))
+    an = {r["method"]: r for r in read(out, "animation.csv")}
+    fbf, pool = an["frame by frame"], an["animation pool"]
+    rows.append(("animation: frame-by-frame time / pool time", num(fbf["time_s"]) / num(pool["time_s"]),
+                 "-", "2.58 (Mmack, 12 frames), 2.66 (Townhouse)",
+                 f"rays {num(fbf['rays']) / num(pool['rays']):.2f}x"))
+    with open(os.path.join(out, "headline.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["figure", "measured", "target", "paper", "note"])
+        for r in rows:
+            w.writerow([r[0], f"{r[1]:.4f}", *r[2:]])
+    return rows
+
+
+def simulated(out):
+    """{(strategy, clients): speedup} from simulate.txt."""
+    sim = {}
+    with open(os.path.join(out, "simulate.txt")) as f:
+        for line in f.readlines()[1:]:
+            parts = line.split()
+            sim[(parts[0], int(parts[1]))] = float(parts[2])
+    return sim
+
+
+def write(out, md):
+    m = meta(out)
+    rel = os.path.relpath(out, os.path.dirname(os.path.abspath(md)))
+    img = lambda name: f"![{name}]({rel}/{name})\n"  # noqa: E731
+    doc = ["# Benchmarks\n\n",
+           f"Made by `{m['command']}` ({m['mode']} mode, scale {m['scale']}, {m['reps']} timed "
+           f"repeats, {m['profile']} build) on {m['date']}, commit {m['commit']}, in "
+           f"{float(m['total_s']) / 60:.1f} minutes (build {float(m['build_s']):.0f} s).\n\n",
+           f"Machine: {m['cores']} cores, {m['cpu']}, {m['memory']}; load average "
+           f"{m['load_start']} at the start, {m['load_end']} at the end (the machine is shared: "
+           "times are noisy; every ratio is of runs interleaved in this run, medians of the repeats).\n\n",
+           f"Options given to every run: `{m['common']}`. CSV files and plots: `{rel}/`.\n"]
+    if m["mode"] == "quick":
+        doc.append("\n**Quick mode**: small pictures, for checking that every table is made; "
+                   "its figures are not the ones to quote (see the full run).\n")
+    doc.append("\n## Headline figures\n\n")
+    doc.append(table(["figure", "measured", "target", "paper", "note"], headline(out, m)))
+
+    doc.append("\n## References\n\nConverged references, one per scene: "
+               f"`{m['ref']}`, radfarm on every core as two halves (`--seed 1`, `--seed 2`) "
+               "averaged with pcomb; and rpict at the same options compared with it. Cached in "
+               "target/bench-cache (key: the scene's files, view, options).\n\n")
+    doc.append(table(["scene", "comparison", "mean rel. error", "rel. RMSE", "time (s)"],
+                     [(r["scene"], r["comparison"], num(r["mean_rel"]), num(r["rel_rmse"]),
+                       num(r["time_s"])) for r in read(out, "references.csv")]))
+
+    et = read(out, "error_time.csv")
+    doc.append(f"\n## Error against time\n\n{m['size']}x{m['size']} pictures (rpict's -ps 4 for "
+               "rpict and radfarm; rtrace traces every pixel), errors against the reference after "
+               "box reduction to 128x128. Times are wall seconds including loading (and oconv).\n")
+    for s in dict.fromkeys(r["scene"] for r in et):
+        for mode, other in (("single", "rpict"), ("cores", f"rtrace -n {m['cores']}")):
+            label = "1 thread" if mode == "single" else f"{m['cores']} cores"
+            doc.append(f"\n### {s}, {label}: radfarm against {other}\n\n")
+            doc.append(table(["setting", "radfarm s", f"{other} s", "time ratio", "radfarm mean rel.",
+                              f"{other} mean rel.", "radfarm RMSE", f"{other} RMSE"],
+                             [(st, num(o["time_s"]), num(t["time_s"]),
+                               num(o["time_s"]) / num(t["time_s"]), num(o["mean_rel"]),
+                               num(t["mean_rel"]), num(o["rel_rmse"]), num(t["rel_rmse"]))
+                              for st, o, t in error_pairs(et, s, mode)]))
+            doc.append("\n" + img(f"error-{s}-{mode}.png"))
+
+    t2 = read(out, "table2.csv")
+    doc.append(f"\n## Table 2\n\nWindow strategy, 4 local clients of one thread, conference room, "
+               f"`{m['farm_opts']}`, {m['farm_size']}x{m['farm_size']}; measured. Paper: scene 1 "
+               "(Mmack), rays in millions and hours.\n\n")
+    doc.append(table(["windows", "sharing", "rays", "time (s)", "paper rays (M)", "paper time (h)"],
+                     [(r["windows"], r["share"], num(r["rays"]), num(r["time_s"]),
+                       PAPER_T2[int(r["windows"])][0 if r["share"] == "off" else 2],
+                       PAPER_T2[int(r["windows"])][1 if r["share"] == "off" else 3]) for r in t2]))
+
+    t3 = read(out, "table3.csv")
+    doc.append("\n## Tables 3 and 4\n\nStatic partitions. Speedups with 2, 4 and 8 clients are "
+               "simulated (`render simulate` on the sequential render's cost map); the `2 measured` "
+               "column is 2 local clients of one thread against one thread, in this run. Paper: "
+               "Table 3, scene 2, without load balancing.\n\n")
+    rows3 = []
+    for part in PARTITION_NAMES:
+        for lb in ("off", "on"):
+            sel = {(r["clients"], r["source"]): r for r in t3 if r["partition"] == part and r["balance"] == lb}
+            meas = sel.get(("2", "measured"))
+            paper = PAPER_T3[part] if lb == "off" else ("-",) * 3
+            rows3.append((PARTITION_NAMES[part], lb,
+                          *(num(sel[(str(p), "simulated")]["speedup"]) for p in (2, 4, 8)),
+                          num(meas["speedup"]) if meas else "-", *paper))
+    doc.append(table(["partition", "balance", "2 sim.", "4 sim.", "8 sim.", "2 measured",
+                      "paper 2", "paper 4", "paper 8"], rows3))
+    doc.append("\nTable 4: static, estimate of 5 rays counting intersections, with load balancing "
+               "(simulated rows carry the cost map's rays: the simulator does not change rays).\n\n")
+    doc.append(table(["clients", "rays", "speedup", "source", "paper rays (M)", "paper speedup"],
+                     [(r["clients"], num(r["rays"]), num(r["speedup"]), r["source"],
+                       *PAPER_T4.get(int(r["clients"]), ("-", "-"))) for r in read(out, "table4.csv")]))
+
+    doc.append("\n## Table 5\n\nScanbar strategy (measured: 2 local clients of one thread against "
+               "one; simulated: the cost map).\n\n")
+    doc.append(table(["clients", "rays", "speedup", "source", "paper rays (M)", "paper speedup"],
+                     [(r["clients"], num(r["rays"]), num(r["speedup"]), r["source"],
+                       *PAPER_T5.get(int(r["clients"]), ("-", "-"))) for r in read(out, "table5.csv")]))
+
+    t6 = read(out, "table6.csv")
+    wins = list(dict.fromkeys(int(r["windows"]) for r in t6))
+    doc.append("\n## Table 6\n\nWindow strategy, speedup by windows and clients. Simulated "
+               "speedups charge each window the pixels' measured cost, not the extra primary rays "
+               "a window traces (upper bounds); the measured row is 2 local clients in this run. "
+               "Paper: scene 2.\n\n")
+    rows6 = []
+    for src, p in [("measured", 2)] + [("simulated", int(c)) for c in
+                                         dict.fromkeys(r["clients"] for r in t6 if r["source"] == "simulated")]:
+        sel = {int(r["windows"]): r for r in t6 if r["source"] == src and int(r["clients"]) == p}
+        rows6.append((f"{p} clients ({src})", *(num(sel[n]["speedup"]) for n in wins)))
+        if src == "simulated" and p in PAPER_T6:
+            rows6.append((f"{p} clients (paper)",
+                          *(PAPER_T6[p][PAPER_T6_WINDOWS.index(n)] if n in PAPER_T6_WINDOWS else "-"
+                            for n in wins)))
+    doc.append(table(["clients"] + [f"{n} windows" for n in wins], rows6))
+    meas = [r for r in t6 if r["source"] == "measured"]
+    doc.append("\nRays of the measured 2-client renders: " +
+               ", ".join(f"{r['windows']} windows {num(r['rays']):,.0f}" for r in meas) + ".\n\n")
+    doc.append(img("table6.png"))
+
+    doc.append(f"\n## Animation\n\nThe 12-frame walk (scenes/conference/walk.views), "
+               f"{m['anim_size']}x{m['anim_size']}, `{m['farm_opts']}`, 2 local clients of one "
+               "thread, 25 windows a frame; measured. Paper: Mmack, 12 frames on 8 clients, 15.42 h "
+               "frame by frame against 5.98 h for the pool.\n\n")
+    doc.append(table(["method", "frames", "rays", "time (s)"],
+                     [(r["method"], r["frames"], num(r["rays"]), num(r["time_s"]))
+                      for r in read(out, "animation.csv")]))
+    with open(os.path.join(out, "simulate.txt")) as f:
+        doc.append("\n## Simulator output\n\n`render simulate` on the cost map (every strategy; "
+                   "`+lb` is load balancing):\n\n```\n" + f.read() + "```\n")
+    with open(md, "w") as f:
+        f.write("".join(doc))
+
+
+REQUIRED = {
+    "table2.csv": (("windows", "share"), [(w, s) for w in ("64", "1024", "4096") for s in ("off", "on")]),
+    "table3.csv": (("partition", "balance", "clients", "source"),
+                   [(p, b, c, "simulated") for p in PARTITION_NAMES for b in ("off", "on")
+                    for c in ("2", "4", "8")]),
+    "table4.csv": (("clients", "source"), [("1", "measured"), ("2", "measured")] +
+                   [(c, "simulated") for c in ("2", "4", "8")]),
+    "table5.csv": (("clients", "source"), [("1", "measured"), ("2", "measured")] +
+                   [(c, "simulated") for c in ("2", "4", "8", "64")]),
+    "table6.csv": (("windows", "clients", "source"),
+                   [(w, "2", "measured") for w in ("4", "16", "64", "256", "1024")] +
+                   [(w, c, "simulated") for w in ("4", "16", "64", "256", "1024")
+                    for c in ("2", "4", "8", "64")]),
+    "animation.csv": (("method",), [("frame by frame",), ("animation pool",)]),
+}
+
+
+def check(out, md):
+    bad = []
+    files = sorted(f for f in os.listdir(out) if f.endswith(".csv"))
+    for name in ["references.csv", "error_time.csv", "headline.csv"] + list(REQUIRED):
+        if name not in files:
+            bad.append(f"{name}: missing")
+    for name in files:
+        rows = read(out, name)
+        if not rows:
+            bad.append(f"{name}: no rows")
+        for i, r in enumerate(rows):
+            for k, v in r.items():
+                if v is None or v.strip() == "":
+                    bad.append(f"{name}:{i + 2}: {k} is empty")
+                elif k not in TEXT_COLUMNS:
+                    try:
+                        if not math.isfinite(float(v)):
+                            bad.append(f"{name}:{i + 2}: {k} is {v}")
+                    except ValueError:
+                        bad.append(f"{name}:{i + 2}: {k} = {v!r} is not a number")
+        if name in REQUIRED:
+            keys, want = REQUIRED[name]
+            have = {tuple(r[k] for k in keys) for r in rows}
+            bad += [f"{name}: no row {dict(zip(keys, w))}" for w in want if w not in have]
+    if "error_time.csv" in files:
+        et = read(out, "error_time.csv")
+        for s in dict.fromkeys(r["scene"] for r in et):
+            for mode, prog in (("single", "radfarm"), ("single", "rpict"), ("cores", "radfarm"),
+                               ("cores", "rtrace")):
+                n = sum(r["scene"] == s and r["mode"] == mode and r["program"] == prog for r in et)
+                if n < 2:
+                    bad.append(f"error_time.csv: {s} {mode} {prog} has {n} settings (at least 2)")
+    pngs = [f for f in os.listdir(out) if f.endswith(".png")]
+    if not any(f.startswith("error-") for f in pngs) or "table6.png" not in pngs:
+        bad.append(f"plots missing in {out}")
+    bad += [f"{out}/{f}: empty" for f in pngs if os.path.getsize(os.path.join(out, f)) == 0]
+    text = open(md).read() if os.path.exists(md) else ""
+    bad += [f"{md}: no section {s}" for s in SECTIONS if f"## {s}" not in text]
+    if re.search(r"\b(nan|inf)\b", text, re.IGNORECASE):
+        bad.append(f"{md}: a figure is NaN or infinite")
+    for b in bad:
+        print(f"bench check: {b}", file=sys.stderr)
+    print(f"bench check: {len(files)} tables, {len(bad)} problems", file=sys.stderr)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4 or sys.argv[1] not in ("write", "check"):
+        sys.exit(__doc__)
+    if sys.argv[1] == "write":
+        write(sys.argv[2], sys.argv[3])
+    sys.exit(check(sys.argv[2], sys.argv[3]) if sys.argv[1] == "check" else 0)

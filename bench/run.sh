@@ -1,0 +1,132 @@
+#!/usr/bin/env bash
+# The benchmark of issue 8 in one command: radfarm against Radiance on the
+# same scenes, options and machine, in the same run, and the paper's
+# Tables 2 to 6 (Villatoro et al., section 7).
+#   bench/run.sh quick   # small pictures, every table with its rows (<= 5 min)
+#   bench/run.sh full    # the figures for BENCHMARKS.md (<= 60 min, ~35)
+# Environment:
+#   BENCH_SCALE=F     multiplies every picture size (e.g. 0.25 for a fast full)
+#   BENCH_REPS=N      timed repeats (interleaved; medians are quoted)
+#   BENCH_PROFILE=dev use the debug build (CI: `cargo test` built it)
+#   BENCH_OUT=DIR     where CSVs, plots and BENCHMARKS.md go instead
+#   BENCH_FRESH_REF=1 remake the cached references (target/bench-cache)
+# quick writes to target/bench/quick/; full to bench/results/ and
+# BENCHMARKS.md at the repository root. Each step is in bench/steps/:
+# error.sh (references, error against time, threads), farm.sh (Tables 2
+# to 6), animation.sh (the walkthrough); bench/report.py writes the tables
+# and checks them (bench/check.sh DIR checks a finished run again).
+set -euo pipefail
+mode=${1:-}
+. "$(dirname "$0")/lib.sh"
+scale() { awk -v n="$1" -v f="${BENCH_SCALE:-1}" 'BEGIN { v = int(n * f / 8 + .5) * 8; print (v < 16 ? 16 : v) }'; }
+case $mode in
+  quick)
+    SCENES=(conference:overview)
+    SIZE=$(scale 128)
+    REF="-ab 2 -ad 512 -as 128 -aa .1 -ar 64"
+    SETTINGS=("-ab 1 -ad 128 -as 32 -aa .3" "-ab 2 -ad 256 -as 64 -aa .2")
+    REPS=${BENCH_REPS:-1}
+    FARM_SIZE=$(scale 128)
+    FARM_OPTS="-ab 1 -ad 128 -as 32 -aa .2"
+    ANIM_SIZE=$(scale 64)
+    ;;
+  full)
+    SCENES=(cornell:front conference:overview)
+    SIZE=$(scale 256)
+    REF="-ab 2 -ad 1024 -as 256 -aa .1 -ar 128" # bench/ambient.sh's: one cache
+    SETTINGS=("-ab 1 -ad 64 -as 16 -aa .4" "-ab 1 -ad 128 -as 32 -aa .3"
+      "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
+    REPS=${BENCH_REPS:-3}
+    FARM_SIZE=$(scale 512)
+    FARM_OPTS="-ab 1 -ad 256 -as 64 -aa .15"
+    ANIM_SIZE=$(scale 256)
+    ;;
+  *)
+    echo "usage: bench/run.sh quick|full" >&2
+    exit 2
+    ;;
+esac
+T2_WINDOWS=(64 1024 4096)
+WINDOWS=(4 16 64 256 1024)
+SIM_CLIENTS=2,4,8,16,64
+ANIM_WINDOWS=25
+cores=$(nproc)
+
+started=$(now)
+bench_setup "$mode" release
+if [ "${BENCH_PROFILE:-release}" = release ]; then
+  cargo build --release -q -p radfarm-bench-plot
+  plot=$root/target/release/bench-plot
+else
+  cargo build -q -p radfarm-bench-plot
+  plot=$root/target/debug/bench-plot
+fi
+font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
+if [ ! -f "$font" ]; then
+  (apt-get install -y -q fonts-dejavu-core || { apt-get update -q && apt-get install -y -q fonts-dejavu-core; }) > /dev/null
+fi
+built=$(since "$started")
+if [ "$mode" = full ] && [ -z "${BENCH_OUT:-}" ]; then
+  out=$root/bench/results
+  md=$root/BENCHMARKS.md
+else
+  out=${BENCH_OUT:-$work}
+  md=$out/BENCHMARKS.md
+fi
+mkdir -p "$out"
+rm -f "$out"/*.csv "$out"/*.png
+load_start=$(cut -d' ' -f1-3 /proc/loadavg)
+
+# row FILE.csv FIELD...: appends one CSV row (fields hold no commas).
+row() {
+  local f=$1; shift
+  local IFS=,
+  echo "$*" >> "$out/$f"
+}
+# header FILE.csv "a,b,c": starts a CSV file.
+header() { echo "$2" > "$out/$1"; }
+
+for step in error farm animation; do
+  step_start=$(now)
+  echo "bench: $step ..." >&2
+  . "$root/bench/steps/$step.sh"
+  echo "bench: $step took $(since "$step_start") s" >&2
+done
+
+cat > "$out/meta.txt" <<EOF
+mode=$mode
+scale=${BENCH_SCALE:-1}
+reps=$REPS
+profile=${BENCH_PROFILE:-release}
+command=${BENCH_SCALE:+BENCH_SCALE=$BENCH_SCALE }${BENCH_REPS:+BENCH_REPS=$BENCH_REPS }${BENCH_PROFILE:+BENCH_PROFILE=$BENCH_PROFILE }bench/run.sh $mode
+date=$(date -u '+%Y-%m-%d %H:%M UTC')
+commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- src actors bench ':!bench/results' || echo ' (with uncommitted changes)')
+cores=$cores
+cpu=$(awk -F': ' '/model name/ { print $2; exit }' /proc/cpuinfo)
+memory=$(awk '/MemTotal/ { printf "%.0f GiB", $2 / 1048576 }' /proc/meminfo)
+load_start=$load_start
+load_end=$(cut -d' ' -f1-3 /proc/loadavg)
+build_s=$built
+total_s=$(since "$started")
+size=$SIZE
+farm_size=$FARM_SIZE
+anim_size=$ANIM_SIZE
+ref=$REF -x $SIZE -y $SIZE -ps 1
+farm_opts=$FARM_OPTS
+common=$common
+EOF
+for spec in "${SCENES[@]}"; do
+  scene=${spec%%:*}
+  for m in single cores; do
+    "$plot" --font "$font" --csv "$out/error_time.csv" --x time_s --y mean_rel --series program \
+      --where scene="$scene" --where mode=$m --logx --logy --legend ur \
+      --title "$scene: mean relative error against time ($([ $m = single ] && echo 1 thread || echo "$cores cores"))" \
+      --xlabel "wall time (s)" --ylabel "mean relative error" --out "$out/error-$scene-$m.png"
+  done
+done
+"$plot" --font "$font" --csv "$out/table6.csv" --x windows --y speedup --series clients,source \
+  --logx --legend ul --title "window strategy: speedup against windows" --xlabel windows --ylabel speedup \
+  --out "$out/table6.png"
+python3 "$root/bench/report.py" write "$out" "$md"
+python3 "$root/bench/report.py" check "$out" "$md"
+echo "bench: $mode done in $(since "$started") s (build $built s); $md" >&2

@@ -1,0 +1,44 @@
+# Sourced by bench/run.sh: converged references, error against wall time
+# (radfarm on 1 thread against rpict, radfarm on every core against
+# `rtrace -n`), and radfarm's threads speedup, for each of $SCENES at
+# $SIZE x $SIZE. Every comparison is after box reduction to 128x128.
+# Writes references.csv and error_time.csv.
+header references.csv "scene,comparison,mean_rel,rel_rmse,time_s"
+header error_time.csv "scene,mode,program,setting,time_s,mean_rel,rel_rmse"
+for spec in "${SCENES[@]}"; do
+  scene=${spec%%:*}; view=${spec##*:}
+  ref=$(reference "$scene" "$view" "$REF -x $SIZE -y $SIZE -ps 1")
+  rd=$(dirname "$ref")
+  read -r t1 t2 tr < "$rd/times.txt"
+  row references.csv "$scene" "radfarm half seed 1 vs half seed 2" "$(figure "$rd/halves.txt" mean_rel_error)" \
+    "$(figure "$rd/halves.txt" rel_rmse)" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a + b }')"
+  row references.csv "$scene" "rpict vs the reference" "$(figure "$rd/rpict.txt" mean_rel_error)" \
+    "$(figure "$rd/rpict.txt" rel_rmse)" "$tr"
+
+  declare -A times=()
+  for rep in $(seq "$REPS"); do
+    for k in "${!SETTINGS[@]}"; do
+      s=${SETTINGS[$k]}
+      base=$work/$scene-s$k
+      # shellcheck disable=SC2086
+      times[$k.radfarm1]+=" $(ours "$scene" "$view" "$base-radfarm1.hdr" $s -x "$SIZE" -y "$SIZE" --threads 1)"
+      # shellcheck disable=SC2086
+      times[$k.rpict]+=" $(theirs "$scene" "$view" "$base-rpict.hdr" $s -x "$SIZE" -y "$SIZE")"
+      # shellcheck disable=SC2086
+      times[$k.radfarmN]+=" $(ours "$scene" "$view" "$base-radfarmN.hdr" $s -x "$SIZE" -y "$SIZE" --threads "$cores")"
+      # shellcheck disable=SC2086
+      times[$k.rtrace]+=" $(rtrace_image "$scene" "$view" "$base-rtrace.hdr" "$cores" $s -x "$SIZE" -y "$SIZE")"
+    done
+  done
+  for k in "${!SETTINGS[@]}"; do
+    base=$work/$scene-s$k
+    for p in radfarm1:single:radfarm rpict:single:rpict radfarmN:cores:radfarm rtrace:cores:rtrace; do
+      tag=${p%%:*}; m=${p#*:}; m=${m%%:*}; prog=${p##*:}
+      compare_ref "$base-$tag.hdr" "$ref" "$base-$tag.txt"
+      # shellcheck disable=SC2086
+      row error_time.csv "$scene" "$m" "$prog" "${SETTINGS[$k]}" "$(median ${times[$k.$tag]})" \
+        "$(figure "$base-$tag.txt" mean_rel_error)" "$(figure "$base-$tag.txt" rel_rmse)"
+    done
+  done
+  unset times
+done
