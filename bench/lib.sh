@@ -26,7 +26,10 @@ bench_setup() {
     cargo build --release -q
     render=$root/target/release/render
   else
-    cargo build -q --bin render
+    # Every target of the workspace, as `cargo test --workspace` builds
+    # them: the same features, so nothing is rebuilt after the tests (a
+    # plain `cargo build` drops the dev-dependencies' features and rebuilds).
+    cargo build -q --workspace --all-targets
     render=$root/target/debug/render
   fi
   work=$root/target/bench/$1

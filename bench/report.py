@@ -109,7 +109,8 @@ def headline(out, m):
                  "per window count: " + ", ".join(f"{100 * x:.1f}%" for x in red)))
     sim = simulated(out)
     for p, target, paper in ((8, ">= 7.7", "7.62 scanbar, 7.87 windows (scene 1)"), (64, ">= 56", "-")):
-        name, v = max(((k, s) for (k, c), s in sim.items() if c == p), key=lambda x: x[1])
+        name, v = max(((k, s) for (k, c), s in sim.items() if c == p and "optimum" not in k),
+                      key=lambda x: x[1])
         rows.append((f"best strategy on {p} clients (simulated)", v, target, paper, name))
     t4 = {(r["clients"], r["source"]): r for r in read(out, "table4.csv")}
     rows.append(("static 5b + load balancing, 2 clients (measured)", num(t4[("2", "measured")]["speedup"]),
@@ -156,7 +157,10 @@ def write(out, md):
         doc.append("\n**Quick mode**: small pictures, for checking that every table is made; "
                    "its figures are not the ones to quote (see the full run).\n")
     doc.append("\n## Headline figures\n\n")
-    doc.append(table(["figure", "measured", "target", "paper", "note"], headline(out, m)))
+    heads = headline(out, m)
+    doc.append(table(["figure", "measured", "target", "paper", "note"], heads))
+    for h in heads:
+        print(f"{h[0]}: {fmt(h[1])} (target {h[2]}; paper {h[3]}; {h[4]})")
 
     doc.append("\n## References\n\nConverged references, one per scene: "
                f"`{m['ref']}`, radfarm on every core as two halves (`--seed 1`, `--seed 2`) "
@@ -208,7 +212,8 @@ def write(out, md):
     doc.append(table(["partition", "balance", "2 sim.", "4 sim.", "8 sim.", "2 measured",
                       "paper 2", "paper 4", "paper 8"], rows3))
     doc.append("\nTable 4: static, estimate of 5 rays counting intersections, with load balancing "
-               "(simulated rows carry the cost map's rays: the simulator does not change rays).\n\n")
+               "(simulated rows carry the cost map's rays: the simulator does not change rays). Measured "
+               "times include the estimate, as the paper's do; simulated ones leave it out.\n\n")
     doc.append(table(["clients", "rays", "speedup", "source", "paper rays (M)", "paper speedup"],
                      [(r["clients"], num(r["rays"]), num(r["speedup"]), r["source"],
                        *PAPER_T4.get(int(r["clients"]), ("-", "-"))) for r in read(out, "table4.csv")]))

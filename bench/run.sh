@@ -23,8 +23,8 @@ case $mode in
   quick)
     SCENES=(conference:overview)
     SIZE=$(scale 128)
-    REF="-ab 2 -ad 512 -as 128 -aa .1 -ar 64"
-    SETTINGS=("-ab 1 -ad 128 -as 32 -aa .3" "-ab 2 -ad 256 -as 64 -aa .2")
+    REF="-ab 2 -ad 256 -as 64 -aa .1 -ar 64"
+    SETTINGS=("-ab 1 -ad 64 -as 16 -aa .3" "-ab 2 -ad 128 -as 32 -aa .25")
     REPS=${BENCH_REPS:-1}
     FARM_SIZE=$(scale 128)
     FARM_OPTS="-ab 1 -ad 128 -as 32 -aa .2"
@@ -58,8 +58,7 @@ if [ "${BENCH_PROFILE:-release}" = release ]; then
   cargo build --release -q -p radfarm-bench-plot
   plot=$root/target/release/bench-plot
 else
-  cargo build -q -p radfarm-bench-plot
-  plot=$root/target/debug/bench-plot
+  plot=$root/target/debug/bench-plot # built by bench_setup with every target
 fi
 font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
 if [ ! -f "$font" ]; then
