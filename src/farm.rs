@@ -14,12 +14,13 @@ use crate::random::RandomKey;
 use crate::raytrace::{take_counts, RayCounts};
 use crate::render::{FrameRays, Renderer};
 use crate::view::View;
+use radfarm_actors::AmbientSink;
 use radfarm_actors::{
     Blob, CostMeasure, Piece, PieceCounters, PieceError, PieceIo, PieceKind, PieceOutput,
     PieceRenderer, PixelBlock, Rect, SharedLine, Speculation,
 };
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// The actors' bar layout for `params`: the rows each of pict's scanbars
 /// delivers, top first.
@@ -85,6 +86,12 @@ pub struct FarmRenderer {
     estimate: Mutex<RayCounts>,
     /// Ambient records this client made and has not yet handed out.
     outbox: Arc<Mutex<Vec<AmbientRecord>>>,
+    /// The ambient-store's sink, once the first piece has given it: records
+    /// then leave in batches of `live_batch` while pieces render.
+    sink: Arc<OnceLock<AmbientSink<AmbientRecord>>>,
+    /// Records per batch handed to the sink during a piece (0: only at the
+    /// end of each piece).
+    pub live_batch: usize,
 }
 
 impl FarmRenderer {
@@ -98,17 +105,41 @@ impl FarmRenderer {
             totals: Mutex::new(RayCounts::default()),
             estimate: Mutex::new(RayCounts::default()),
             outbox: Arc::new(Mutex::new(Vec::new())),
+            sink: Arc::new(OnceLock::new()),
+            live_batch: 0,
         }
     }
 
     /// Hands every ambient record this client's cache makes to the other
     /// clients (the paper's ambient broadcast). Replaces any other
-    /// subscriber of the cache.
+    /// subscriber of the cache. Records go out every `live_batch` records
+    /// while a piece renders (if above 0) and at the end of every piece, so
+    /// that clients rendering neighbouring pieces at the same time do not
+    /// each compute the same records.
     pub fn share_ambient(&self) {
         if let Some(calc) = &self.renderer.ambient {
-            let outbox = Arc::clone(&self.outbox);
-            calc.cache
-                .set_subscriber(move |r| outbox.lock().unwrap_or_else(|e| e.into_inner()).push(*r));
+            let (outbox, sink) = (Arc::clone(&self.outbox), Arc::clone(&self.sink));
+            let live = self.live_batch;
+            calc.cache.set_subscriber(move |r| {
+                let mut out = outbox.lock().unwrap_or_else(|e| e.into_inner());
+                out.push(*r);
+                if live > 0 && out.len() >= live {
+                    if let Some(sink) = sink.get() {
+                        let records = std::mem::take(&mut *out);
+                        drop(out);
+                        sink(records);
+                    }
+                }
+            });
+        }
+    }
+
+    /// Keeps the piece io's ambient sink for records made during pieces.
+    fn take_sink(&self, io: &dyn PieceIo<AmbientRecord>) {
+        if self.live_batch > 0 && self.sink.get().is_none() {
+            if let Some(s) = io.ambient_sink() {
+                let _ = self.sink.set(s);
+            }
         }
     }
 
@@ -215,6 +246,7 @@ impl PieceRenderer for FarmRenderer {
         io: &mut dyn PieceIo<AmbientRecord>,
     ) -> Result<PieceOutput, PieceError> {
         let _ = take_counts();
+        self.take_sink(io);
         let rays = self.rays(piece.frame).map_err(|e| fail(piece, e))?;
         let mut memo = Memo::new();
         match &piece.kind {

@@ -39,6 +39,8 @@ pub use messages::{
     SharedLine,
 };
 pub use policy::window::WindowOrder;
-pub use renderer::{CostMeasure, PieceError, PieceIo, PieceOutput, PieceRenderer, Speculation};
+pub use renderer::{
+    AmbientSink, CostMeasure, PieceError, PieceIo, PieceOutput, PieceRenderer, Speculation,
+};
 pub use server::{JobOutput, Server, ServerConfig};
 pub use stats::{ClientStats, JobStats};

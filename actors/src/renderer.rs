@@ -67,6 +67,11 @@ pub struct PieceOutput {
     pub speculated: Option<Speculation>,
 }
 
+/// A handle that sends ambient records to a client's ambient-store from any
+/// thread, at any time (not only between pieces): see
+/// [`PieceIo::ambient_sink`].
+pub type AmbientSink<A> = std::sync::Arc<dyn Fn(Vec<A>) + Send + Sync>;
+
 /// A piece's connection to the rest of the system while it renders.
 pub trait PieceIo<A> {
     /// The base line above the piece, if it has arrived. Never blocks: if it
@@ -80,6 +85,14 @@ pub trait PieceIo<A> {
     /// Hands new ambient records to this client's ambient-store, which
     /// batches them out to the other clients.
     fn publish_ambient(&mut self, records: Vec<A>);
+
+    /// A sink into the same ambient-store that outlives the piece, so a
+    /// renderer can hand out records the moment it makes them, while a
+    /// long piece is still rendering (the other clients then need not
+    /// recompute them). `None` if this io has no store behind it.
+    fn ambient_sink(&self) -> Option<AmbientSink<A>> {
+        None
+    }
 }
 
 /// A renderer the actors can drive. One instance per client, shared by its

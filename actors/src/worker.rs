@@ -12,7 +12,7 @@ use actix::{Actor, Addr, Handler, Message};
 use parking_lot::Mutex;
 
 use crate::messages::SharedLine;
-use crate::renderer::{Piece, PieceError, PieceIo, PieceOutput, PieceRenderer};
+use crate::renderer::{AmbientSink, Piece, PieceError, PieceIo, PieceOutput, PieceRenderer};
 
 /// Lines a client has (published by its own pieces or relayed to it), keyed
 /// by (frame, boundary). Read by the worker threads without the actor.
@@ -84,6 +84,15 @@ where
         if !records.is_empty() {
             self.store.do_send(LocalRecords(records));
         }
+    }
+
+    fn ambient_sink(&self) -> Option<AmbientSink<A>> {
+        let store = self.store.clone();
+        Some(Arc::new(move |records: Vec<A>| {
+            if !records.is_empty() {
+                store.do_send(LocalRecords(records));
+            }
+        }))
     }
 }
 

@@ -72,6 +72,10 @@ pub struct FarmArgs {
     /// Share ambient values between clients (each client has its own cache).
     #[arg(long, value_enum, default_value = "on", value_name = "on|off")]
     pub ambient_share: super::args::Switch,
+    /// Ambient records per batch a client sends out, during pieces as well
+    /// as at their end (0: only at the end of each piece, in batches of 64).
+    #[arg(long, default_value_t = 16, value_name = "N")]
+    pub ambient_batch: usize,
 }
 
 /// Frames rendered by the actor system, and the job's statistics.
@@ -102,7 +106,8 @@ pub fn render_farm(
     let renderers: Vec<Arc<FarmRenderer>> = (0..clients as usize)
         .map(|i| {
             let r = renderers[i.min(renderers.len() - 1)].clone();
-            let f = FarmRenderer::new(r, views.clone(), params, jitter);
+            let mut f = FarmRenderer::new(r, views.clone(), params, jitter);
+            f.live_batch = farm.ambient_batch;
             if clients > 1 && renderers.len() > 1 && farm.ambient_share.on() {
                 f.share_ambient();
             }
@@ -154,6 +159,10 @@ pub fn render_farm(
     };
     let client = ClientConfig {
         threads,
+        ambient_batch: match farm.ambient_batch {
+            0 => ClientConfig::default().ambient_batch,
+            n => n,
+        },
         ..ClientConfig::default()
     };
     let mut counts = crate::raytrace::RayCounts::default();

@@ -16,11 +16,18 @@ use crate::layout::{uniform_windows, Rect};
 use crate::messages::{ClientId, Piece, PieceId, PieceKind};
 
 /// The order windows leave the pool (`--order`).
+///
+/// `Forward` and `Backward` go row of windows by row of windows, but not
+/// along a row: a row's windows leave in a spread order (0, 16, 8, 24, 4,
+/// ... of 32), so the windows that several clients render at the same time
+/// lie apart. Served side by side, neighbouring windows would each compute
+/// the ambient records their common surroundings need before the others'
+/// records arrive, which undoes most of what sharing saves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum WindowOrder {
-    /// Top left first.
+    /// Top row first.
     Forward,
-    /// Bottom right first.
+    /// Bottom row first (the reverse of `Forward`).
     Backward,
     /// A shuffle seeded by the given value.
     Random(u64),
@@ -67,8 +74,11 @@ impl WindowPool {
                 .map(|p| p.id)
                 .collect();
             match order {
-                WindowOrder::Forward => {}
-                WindowOrder::Backward => ids.reverse(),
+                WindowOrder::Forward => spread_rows(&mut ids, ledger),
+                WindowOrder::Backward => {
+                    spread_rows(&mut ids, ledger);
+                    ids.reverse();
+                }
                 WindowOrder::Random(seed) => {
                     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed ^ ((f as u64) << 32));
                     ids.shuffle(&mut rng);
@@ -80,6 +90,31 @@ impl WindowPool {
             queue,
             frame_of,
             barrier,
+        }
+    }
+}
+
+/// `0..n` in the order of the bit-reversed indices (van der Corput): each
+/// next index lies as far as it can from those before it.
+fn spread(n: usize) -> Vec<usize> {
+    let bits = n.next_power_of_two().trailing_zeros();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| {
+        i.reverse_bits()
+            .checked_shr(usize::BITS - bits)
+            .unwrap_or(0)
+    });
+    order
+}
+
+/// Reorders one frame's window ids (row-major) row by row, each row's
+/// windows in [`spread`] order.
+fn spread_rows(ids: &mut [PieceId], ledger: &Ledger) {
+    let y0 = |id: &PieceId| ledger.pieces()[id.0 as usize].rect.y0;
+    for row in ids.chunk_by_mut(|a, b| y0(a) == y0(b)) {
+        let orig = row.to_vec();
+        for (slot, k) in row.iter_mut().zip(spread(orig.len())) {
+            *slot = orig[k];
         }
     }
 }
@@ -134,13 +169,14 @@ mod tests {
         let mut out = Vec::new();
         let mut fwd = core(1, WindowOrder::Forward, true);
         fwd.handle(Event::Joined(c), &mut out);
-        fwd.handle(Event::Want { client: c, n: 3 }, &mut out);
-        assert_eq!(assigned(&out), vec![0, 1, 2]);
+        fwd.handle(Event::Want { client: c, n: 5 }, &mut out);
+        // 4 x 4 windows: the top row spread (0, 2, 1, 3), then the next.
+        assert_eq!(assigned(&out), vec![0, 2, 1, 3, 4]);
         out.clear();
         let mut back = core(1, WindowOrder::Backward, true);
         back.handle(Event::Joined(c), &mut out);
-        back.handle(Event::Want { client: c, n: 2 }, &mut out);
-        assert_eq!(assigned(&out), vec![15, 14]);
+        back.handle(Event::Want { client: c, n: 5 }, &mut out);
+        assert_eq!(assigned(&out), vec![15, 13, 14, 12, 11]);
         let draw = |seed| {
             let mut out = Vec::new();
             let mut r = core(1, WindowOrder::Random(seed), true);
@@ -153,6 +189,14 @@ mod tests {
         let mut all = draw(7);
         all.sort();
         assert_eq!(all, (0..16).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn spread_visits_every_index_far_from_the_last() {
+        assert_eq!(spread(8), vec![0, 4, 2, 6, 1, 5, 3, 7]);
+        assert_eq!(spread(5), vec![0, 4, 2, 1, 3]);
+        assert_eq!(spread(1), vec![0]);
+        assert!(spread(0).is_empty());
     }
 
     #[test]
@@ -184,7 +228,8 @@ mod tests {
         p.handle(Event::Lost(a), &mut out);
         out.clear();
         p.handle(Event::Want { client: b, n: 3 }, &mut out);
-        assert_eq!(assigned(&out), vec![0, 1, 2]);
+        // a's two (0 and 2, the top row spread) first, then the next (1).
+        assert_eq!(assigned(&out), vec![0, 2, 1]);
         assert!(
             !p.ledger.finish(PieceId(0), a),
             "a's late result is refused"
