@@ -38,19 +38,60 @@ pub(crate) struct Entry {
 
 /// One octree node: its records and, once needed, its eight children.
 pub(crate) struct Node {
-    head: OnceLock<Box<Entry>>,
+    /// The records, one list per bounce level (the last for every level
+    /// from `LEVEL_LISTS - 1` up), so a lookup at level `l` walks only the
+    /// records it may use (Radiance sorts its lists by level and stops).
+    heads: [OnceLock<Box<Entry>>; LEVEL_LISTS],
     kids: OnceLock<Box<[Node; 8]>>,
     /// The lowest level among this node's records (`u32::MAX` if none):
     /// Radiance looks at its sorted list's first record for this.
     min_level: AtomicU32,
+    /// The box (low x y z, high x y z, f64 bits) that every record of this
+    /// node and of its subtree reaches (position ± `REACH_SLACK` ×
+    /// `radii[1]` × accuracy): a lookup outside it can skip the whole
+    /// subtree, which no record there could have weighted.
+    reach: [AtomicU64; 6],
 }
+
+/// Record lists per node (levels 0, 1, 2 and the rest).
+pub(crate) const LEVEL_LISTS: usize = 4;
+
+/// How far beyond `radii[1] * accuracy` a record's reach box goes (the
+/// lookup's distance test allows 5% in squared distance; this is more).
+pub(crate) const REACH_SLACK: f64 = 1.05;
 
 impl Node {
     fn new() -> Self {
+        let lo = || AtomicU64::new(f64::INFINITY.to_bits());
+        let hi = || AtomicU64::new(f64::NEG_INFINITY.to_bits());
         Node {
-            head: OnceLock::new(),
+            heads: std::array::from_fn(|_| OnceLock::new()),
             kids: OnceLock::new(),
             min_level: AtomicU32::new(u32::MAX),
+            reach: [lo(), lo(), lo(), hi(), hi(), hi()],
+        }
+    }
+
+    /// Whether `p` lies in the reach of some record of this subtree.
+    #[inline]
+    pub(crate) fn reaches(&self, p: DVec3) -> bool {
+        (0..3).all(|i| {
+            let lo = f64::from_bits(self.reach[i].load(Ordering::Acquire));
+            let hi = f64::from_bits(self.reach[i + 3].load(Ordering::Acquire));
+            p[i] >= lo && p[i] <= hi
+        })
+    }
+
+    /// Grows the reach box to `lo..hi`.
+    fn widen(&self, lo: DVec3, hi: DVec3) {
+        let update = |a: &AtomicU64, v: f64, keep: fn(f64, f64) -> bool| {
+            let _ = a.fetch_update(Ordering::AcqRel, Ordering::Acquire, |bits| {
+                (!keep(f64::from_bits(bits), v)).then_some(v.to_bits())
+            });
+        };
+        for i in 0..3 {
+            update(&self.reach[i], lo[i], |cur, v| cur <= v);
+            update(&self.reach[i + 3], hi[i], |cur, v| cur >= v);
         }
     }
 
@@ -65,14 +106,23 @@ impl Node {
         self.min_level.load(Ordering::Acquire)
     }
 
-    /// This node's records, in insertion order.
-    pub(crate) fn records(&self) -> impl Iterator<Item = &AmbientRecord> {
-        let mut link = &self.head;
-        std::iter::from_fn(move || {
-            let e = link.get()?;
-            link = &e.next;
-            Some(&e.rec)
+    /// This node's records of levels `0..=level` (and, for the last
+    /// list, of higher ones too), level by level, each in insertion order.
+    pub(crate) fn records_upto(&self, level: u32) -> impl Iterator<Item = &AmbientRecord> {
+        let lists = (level as usize).min(LEVEL_LISTS - 1) + 1;
+        self.heads[..lists].iter().flat_map(|head| {
+            let mut link = head;
+            std::iter::from_fn(move || {
+                let e = link.get()?;
+                link = &e.next;
+                Some(&e.rec)
+            })
         })
+    }
+
+    /// Every record of this node.
+    pub(crate) fn records(&self) -> impl Iterator<Item = &AmbientRecord> {
+        self.records_upto(u32::MAX)
     }
 
     fn push(&self, rec: AmbientRecord) {
@@ -81,7 +131,7 @@ impl Node {
             rec,
             next: OnceLock::new(),
         });
-        let mut link = &self.head;
+        let mut link = &self.heads[(level as usize).min(LEVEL_LISTS - 1)];
         loop {
             match link.set(entry) {
                 Ok(()) => break,
@@ -105,9 +155,11 @@ impl Node {
 impl Drop for Node {
     /// Frees a long list without deep recursion.
     fn drop(&mut self) {
-        let mut next = self.head.take();
-        while let Some(mut e) = next {
-            next = e.next.take();
+        for head in &mut self.heads {
+            let mut next = head.take();
+            while let Some(mut e) = next {
+                next = e.next.take();
+            }
         }
     }
 }
@@ -224,6 +276,12 @@ impl AmbientCache {
         let mut corner = self.origin;
         let mut s = self.size;
         let mut depth = 0;
+        // Every node on the way down reaches where the record reaches,
+        // before the record is in a list (a reader that sees the record
+        // sees the boxes that lead to it).
+        let r = DVec3::splat(rec.radii[1] * self.accuracy * REACH_SLACK);
+        let (lo, hi) = (rec.pos - r, rec.pos + r);
+        node.widen(lo, hi);
         while s * (OCTSCALE / 2.0) > rec.radii[1] * self.accuracy && depth < MAX_DEPTH {
             depth += 1;
             let kids = node
@@ -238,6 +296,7 @@ impl AmbientCache {
                 }
             }
             node = &kids[branch];
+            node.widen(lo, hi);
         }
         node.push(rec);
         self.count.fetch_add(1, Ordering::AcqRel);

@@ -110,6 +110,10 @@ struct Sum<'q, F> {
     q: &'q AmbientQuery,
     acc: f64,
     min_radius: f64,
+    /// The angle limit for nodes without records of the query's level or
+    /// lower, and for nodes with them (narrowed for light rays): computed
+    /// once per lookup, not per node.
+    maxangle: [f64; 2],
     occluded: F,
     color: Color,
 }
@@ -129,7 +133,7 @@ impl<F: FnMut(&Ray, f64) -> bool> Sum<'_, F> {
                     let p = self.q.pos[j];
                     p >= ck0[j] - OCTSCALE * s && p <= ck0[j] + (1.0 + OCTSCALE) * s
                 });
-                if inside {
+                if inside && kid.reaches(self.q.pos) {
                     wsum += self.node(kid, ck0, s);
                 }
             }
@@ -142,13 +146,21 @@ impl<F: FnMut(&Ray, f64) -> bool> Sum<'_, F> {
 
     fn records(&mut self, node: &Node) -> f64 {
         let (q, acc) = (self.q, self.acc);
-        let mut maxangle = 10f64.to_radians() + acc;
-        if node.min_level() <= q.level && q.weight < 0.6 {
-            maxangle = (maxangle - PI / 2.0) * q.weight.powf(0.13) + PI / 2.0;
-        }
+        let maxangle = self.maxangle[usize::from(node.min_level() <= q.level)];
         let mut wsum = 0.0;
-        for av in node.records() {
+        for av in node.records_upto(q.level) {
             if av.level > q.level || (av.level == q.level && av.weight < 0.9 * q.weight) {
+                continue;
+            }
+            // Most records of a visited node are too far: since u, v and
+            // the normal are orthonormal and radii[0] <= radii[1], the
+            // distance over radii[1] bounds delta_t below. The 5% margin
+            // covers the looser frames that validation admits (unit within
+            // 1e-3, perpendicular within 1e-2, as in files): the exact test
+            // below decides the rest.
+            let ck0 = q.pos - av.pos;
+            let reach = acc * av.radii[1];
+            if ck0.length_squared() > reach * reach * 1.05 {
                 continue;
             }
             let d = av.normal.dot(q.normal);
@@ -161,7 +173,6 @@ impl<F: FnMut(&Ray, f64) -> bool> Sum<'_, F> {
             if delta_r2 >= maxangle * maxangle {
                 continue;
             }
-            let ck0 = q.pos - av.pos;
             let d = ck0.dot(av.normal);
             if d < -self.min_radius * acc {
                 continue;
@@ -213,10 +224,17 @@ impl AmbientCache {
         if acc <= FTINY {
             return None;
         }
+        let wide = 10f64.to_radians() + acc;
+        let narrow = if q.weight < 0.6 {
+            (wide - PI / 2.0) * q.weight.powf(0.13) + PI / 2.0
+        } else {
+            wide
+        };
         let mut sum = Sum {
             q,
             acc,
             min_radius: params.min_radius(),
+            maxangle: [wide, narrow],
             occluded,
             color: Color::ZERO,
         };

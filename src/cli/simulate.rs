@@ -10,6 +10,7 @@
 //! as rays `r` or intersections `i`; `+lb` with load balancing), and as
 //! "optimum" with each bar's exact cost.
 
+use super::distributed::Order;
 use crate::costmap::CostMapFile;
 use crate::farm::actor_bars;
 use crate::pict::PictParams;
@@ -33,6 +34,9 @@ pub struct SimulateArgs {
     /// Windows for the window strategy (several allowed).
     #[arg(long, value_delimiter = ',', default_value = "64,256,1024")]
     pub windows: Vec<u32>,
+    /// Orders the window strategy serves its windows in (several allowed).
+    #[arg(long, value_delimiter = ',', default_value = "backward,forward")]
+    pub order: Vec<super::distributed::Order>,
     /// One-way link latency, seconds.
     #[arg(long, default_value_t = 1e-4)]
     pub latency: f64,
@@ -110,11 +114,17 @@ pub fn run(argv: &[String]) -> i32 {
         strategies.push(stat("static-optimum", &exact, false));
         strategies.push(("scanbar".to_string(), StrategyConfig::Scanbar));
         for &n in &args.windows {
-            let order = WindowOrder::Backward;
-            strategies.push((
-                format!("window-{n}"),
-                StrategyConfig::Window { windows: n, order },
-            ));
+            for o in &args.order {
+                let (order, name) = match o {
+                    Order::Backward => (WindowOrder::Backward, "b"),
+                    Order::Forward => (WindowOrder::Forward, "f"),
+                    Order::Random => (WindowOrder::Random(0x5eed), "r"),
+                };
+                strategies.push((
+                    format!("window-{n}{name}"),
+                    StrategyConfig::Window { windows: n, order },
+                ));
+            }
         }
         for (name, strategy) in strategies {
             let job = Job {
