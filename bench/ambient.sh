@@ -2,9 +2,10 @@
 # The ambient calculation against Radiance's rpict (issue 4):
 #   bench/ambient.sh            # prints four tables
 # (a) a reference per room (Cornell, conference): radfarm at far higher
-#     quality than any tested setting ($REF), 256x256 -ps 1, as two halves
-#     with different --seed (their difference is the reference's noise),
-#     averaged with pcomb; and rpict at the same settings against it.
+#     quality than any tested setting, 512x512 -ps 1, as two halves with
+#     different --seed (their difference is the reference's noise),
+#     averaged with pcomb (bench/reference.sh makes them); with RPICT_REF=1
+#     rpict's own reference against it.
 # (b) speed against error: three settings from draft to high, radfarm
 #     --threads 1 and rpict, 256x256 compared after reduction to 128x128
 #     with the reference (mean relative error and relative RMSE of luminance).
@@ -20,11 +21,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 eval "$(bash ../shared/tools/radiance-peer target/radiance)"
 cargo build --release -q
-render=$root/target/release/render
+render=${RENDER:-$root/target/release/render}
 work=$root/target/bench/ambient
 mkdir -p "$work"
 
-REF=${REF:-"-ab 2 -ad 1024 -as 256 -aa .1 -ar 128"}
 SETTINGS=("-ab 1 -ad 128 -as 32 -aa .3" "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
 common="-lw 1e-4"
 scenes=(cornell:front conference:overview)
@@ -53,31 +53,34 @@ theirs() {
 }
 rays() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d['rays'][sys.argv[2]])" "$1" "$2"; }
 
-echo "(a) references: $REF -x 256 -y 256 -ps 1 (radfarm halves on 2 threads)"
-printf '%-11s %-28s %9s %9s %8s\n' scene comparison mean_rel rel_rmse time_s
-for spec in "${scenes[@]}"; do
-  scene=${spec%%:*}; view=${spec##*:}
-  if [ "${REUSE_REF:-0}" = 1 ] && [ -f "$work/$scene-refrpict.txt" ]; then
-    for c in halves:"half seed 1 vs half seed 2" refrpict:"rpict ref vs radfarm ref"; do
-      f=$work/$scene-${c%%:*}.txt
-      printf '%-11s %-28s %9s %9s %8s\n' "$scene" "${c#*:}" "$(fig "$f" mean_rel_error)" \
-        "$(fig "$f" rel_rmse)" "(reused)"
-    done
-    continue
+# (a) comes from bench/reference.sh (512x512 halves, box-reduced to 128).
+# RPICT_REF=1 also renders rpict's reference ($RPICT_REF_OPTS, 256x256
+# -ps 1) and compares it with ours. SECTIONS=b (or any of abcd) runs fewer.
+SECTIONS=${SECTIONS:-abcd}
+RPICT_REF_OPTS=${RPICT_REF_OPTS:-"-ab 2 -ad 1024 -as 256 -aa .1 -ar 128"}
+if [[ $SECTIONS == *a* ]]; then
+  if [ "${REUSE_REF:-0}" != 1 ] || [ ! -f "$work/conference-ref.hdr" ]; then
+    bash "$root/bench/reference.sh"
   fi
-  t1=$(ours "$scene" "$view" "$work/$scene-ref1.hdr" $REF -x 256 -y 256 -ps 1 --seed 1 --threads 2)
-  t2=$(ours "$scene" "$view" "$work/$scene-ref2.hdr" $REF -x 256 -y 256 -ps 1 --seed 2 --threads 2)
-  pcomb -s .5 "$work/$scene-ref1.hdr" -s .5 "$work/$scene-ref2.hdr" > "$work/$scene-ref.hdr"
-  tr=$(theirs "$scene" "$view" "$work/$scene-ref-rpict.hdr" $REF -x 256 -y 256 -ps 1)
-  cmp "$work/$scene-ref1.hdr" "$work/$scene-ref2.hdr" "$work/$scene-halves.txt"
-  cmp "$work/$scene-ref-rpict.hdr" "$work/$scene-ref.hdr" "$work/$scene-refrpict.txt"
-  printf '%-11s %-28s %9s %9s %8.1f\n' "$scene" "half seed 1 vs half seed 2" \
-    "$(fig "$work/$scene-halves.txt" mean_rel_error)" "$(fig "$work/$scene-halves.txt" rel_rmse)" \
-    "$(echo "$t1 + $t2" | bc -l)"
-  printf '%-11s %-28s %9s %9s %8.1f\n' "$scene" "rpict ref vs radfarm ref" \
-    "$(fig "$work/$scene-refrpict.txt" mean_rel_error)" "$(fig "$work/$scene-refrpict.txt" rel_rmse)" "$tr"
-done
+  echo "(a) references (bench/reference.sh), halves after reduction to 128x128"
+  printf '%-11s %-28s %9s %9s %8s\n' scene comparison mean_rel rel_rmse time_s
+  for spec in "${scenes[@]}"; do
+    scene=${spec%%:*}; view=${spec##*:}
+    f=$work/$scene-halves.txt
+    printf '%-11s %-28s %9s %9s %8s\n' "$scene" "half seed 1 vs half seed 2" \
+      "$(fig "$f" mean_rel_error)" "$(fig "$f" rel_rmse)" "-"
+    if [ "${RPICT_REF:-0}" = 1 ]; then
+      # shellcheck disable=SC2086
+      tr=$(theirs "$scene" "$view" "$work/$scene-ref-rpict.hdr" $RPICT_REF_OPTS -x 256 -y 256 -ps 1)
+      cmp "$work/$scene-ref-rpict.hdr" "$work/$scene-ref.hdr" "$work/$scene-refrpict.txt"
+      printf '%-11s %-28s %9s %9s %8.1f\n' "$scene" "rpict ref vs radfarm ref" \
+        "$(fig "$work/$scene-refrpict.txt" mean_rel_error)" \
+        "$(fig "$work/$scene-refrpict.txt" rel_rmse)" "$tr"
+    fi
+  done
+fi
 
+[[ $SECTIONS == *b* ]] && {
 echo
 echo "(b) speed against error: 256x256 -ps 4 (rpict's default), single thread, vs the reference"
 printf '%-11s %-30s %8s %8s %8s %8s %8s %8s %6s\n' scene setting t_ours t_rpict \
@@ -97,6 +100,8 @@ for spec in "${scenes[@]}"; do
   done
 done
 
+}
+[[ $SECTIONS == *c* ]] && {
 echo
 echo "(c) the cache pays: conference, -ab 2 -ad 32 -as 8, 256x256 -ps 1, single thread"
 printf '%-22s %12s %12s %8s %9s %9s\n' run rays_total rays_ambient time_s mean_rel rel_rmse
@@ -108,6 +113,8 @@ for aa in .2 0; do
     "$(fig "$work/cache-aa$aa.txt" mean_rel_error)" "$(fig "$work/cache-aa$aa.txt" rel_rmse)"
 done
 
+}
+[[ $SECTIONS == *d* ]] && {
 echo
 set_=${SETTINGS[1]}
 echo "(d) threads: conference, $set_, 256x256"
@@ -115,3 +122,5 @@ t1=$(ours conference overview "$work/thr1.hdr" $set_ -x 256 -y 256 --threads 1)
 t2=$(ours conference overview "$work/thr2.hdr" $set_ -x 256 -y 256 --threads 2)
 printf 'threads 1 %8.2f s\nthreads 2 %8.2f s\nratio 1/2 %8.2f (load average %s)\n' "$t1" "$t2" \
   "$(echo "$t1 / $t2" | bc -l)" "$(cut -d' ' -f1-3 /proc/loadavg)"
+}
+true
