@@ -118,3 +118,13 @@ fn different_sizes_are_an_error() {
     let err = compare(&Image::new(3, 2), &Image::new(2, 3), None).unwrap_err();
     assert_eq!(err.to_string(), "pictures differ in size: 3x2 and 2x3");
 }
+
+#[test]
+fn sizes_that_reduce_alike_compare() {
+    let b = grey(2, 2, &[1.0; 4]);
+    let c = compare(&grey(4, 4, &[1.0; 16]), &b, Some(2)).unwrap();
+    assert_eq!(c.pixels, 4);
+    assert!(c.rel_rmse < 1e-6, "{c:?}");
+    let err = compare(&grey(4, 2, &[1.0; 8]), &b, Some(2)).unwrap_err();
+    assert_eq!(err.to_string(), "pictures differ in size: 4x2 and 2x2");
+}

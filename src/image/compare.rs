@@ -112,19 +112,22 @@ fn lum(p: [f32; 3]) -> f64 {
 
 /// Checks that the two pictures have one size and box-reduces both to fit
 /// in `n` x `n` when `reduce` is `Some(n)`.
+/// Both pictures at the size they are compared at: as they are, or each
+/// box-reduced to fit `reduce`; pictures of different sizes (a 256 test
+/// against a 512 reference) are fine if they reduce to the same size.
 fn reduce_pair(a: &Image, b: &Image, reduce: Option<u32>) -> Result<(Image, Image), ImageError> {
-    if (a.width, a.height) != (b.width, b.height) {
-        return Err(ImageError::SizeMismatch(
-            a.width, a.height, b.width, b.height,
-        ));
-    }
-    Ok(match reduce {
+    let mismatch = || ImageError::SizeMismatch(a.width, a.height, b.width, b.height);
+    match reduce {
         Some(n) => {
             let (w, h) = reduced_size(b.width, b.height, n as usize);
-            (box_reduce(a, w, h), box_reduce(b, w, h))
+            if reduced_size(a.width, a.height, n as usize) != (w, h) {
+                return Err(mismatch());
+            }
+            Ok((box_reduce(a, w, h), box_reduce(b, w, h)))
         }
-        None => (a.clone(), b.clone()),
-    })
+        None if (a.width, a.height) != (b.width, b.height) => Err(mismatch()),
+        None => Ok((a.clone(), b.clone())),
+    }
 }
 
 /// The per-pixel relative error `r` of [`Comparison`] after the same
