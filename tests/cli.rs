@@ -240,11 +240,14 @@ fn a_cost_map_feeds_the_simulator() {
         "2,4",
         "--windows",
         "16",
+        "--order",
+        "backward,forward",
     ]);
     assert!(s.status.success(), "{}", stderr(&s));
     let table = String::from_utf8_lossy(&s.stdout).into_owned();
     let rows: Vec<&str> = table.lines().skip(1).collect();
-    assert_eq!(rows.len(), 2 * 12, "{table}");
+    // 10 static rows, scanbar, and the window strategy in each order.
+    assert_eq!(rows.len(), 2 * 13, "{table}");
     for row in rows {
         let f: Vec<&str> = row.split_whitespace().collect();
         let (clients, speedup): (f64, f64) = (f[1].parse().unwrap(), f[2].parse().unwrap());

@@ -24,6 +24,7 @@ fn farm(strategy: Strategy, clients: u32) -> FarmArgs {
         estimate_by: EstimateBy::Intersections,
         balance: Switch::On,
         ambient_share: Switch::On,
+        ambient_batch: 16,
     }
 }
 
