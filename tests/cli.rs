@@ -240,11 +240,15 @@ fn a_cost_map_feeds_the_simulator() {
         "2,4",
         "--windows",
         "16",
+        "--order",
+        "backward,forward",
     ]);
     assert!(s.status.success(), "{}", stderr(&s));
     let table = String::from_utf8_lossy(&s.stdout).into_owned();
     let rows: Vec<&str> = table.lines().skip(1).collect();
-    assert_eq!(rows.len(), 2 * 14, "{table}");
+    // 12 static rows (6 partitions, each without and with +lb), scanbar,
+    // and the window strategy in each of the two orders.
+    assert_eq!(rows.len(), 2 * 15, "{table}");
     for row in rows {
         let f: Vec<&str> = row.split_whitespace().collect();
         let (clients, speedup): (f64, f64) = (f[1].parse().unwrap(), f[2].parse().unwrap());

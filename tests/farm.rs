@@ -25,6 +25,7 @@ fn farm(strategy: Strategy, clients: u32) -> FarmArgs {
         balance: Switch::On,
         ambient_share: Switch::On,
         listen: Default::default(),
+        ambient_batch: 16,
     }
 }
 

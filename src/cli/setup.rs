@@ -40,6 +40,8 @@ pub struct JobSetup {
     pub share_ambient: bool,
     /// Leave out unsupported primitives instead of failing.
     pub skip_unsupported: bool,
+    /// Ambient records per batch sent while pieces render (`--ambient-batch`).
+    pub ambient_batch: usize,
 }
 
 mod serde_bytes_vec {
@@ -106,7 +108,10 @@ impl JobSetup {
                 "-ae/-ai/-aE/-aI with --listen are not supported yet".into(),
             ));
         }
-        let bundle = Bundle::from_scene(&args.scenes)
+        let load = LoadOptions {
+            skip_unsupported: args.skip_unsupported,
+        };
+        let bundle = Bundle::from_scene_with(&args.scenes, &load)
             .map_err(|e| RenderError::Usage(format!("cannot bundle the scene: {e}")))?;
         Ok(JobSetup {
             bundle: bundle.to_bytes(),
@@ -116,6 +121,7 @@ impl JobSetup {
             jitter: args.pj,
             share_ambient: args.farm.ambient_share.on(),
             skip_unsupported: args.skip_unsupported,
+            ambient_batch: args.farm.ambient_batch,
         })
     }
 
@@ -162,7 +168,8 @@ impl JobSetup {
                 .map_err(|e| format!("bad view \"{words}\": {e}"))?;
             views.push(v);
         }
-        let farm = FarmRenderer::new(Arc::new(renderer), views, self.params, self.jitter);
+        let mut farm = FarmRenderer::new(Arc::new(renderer), views, self.params, self.jitter);
+        farm.live_batch = self.ambient_batch;
         if self.share_ambient && args.ab > 0 {
             farm.share_ambient();
         }
