@@ -247,6 +247,22 @@ pub enum ToServer {
     },
 }
 
+impl ToServer {
+    /// The client the message comes from (the origin of an ambient batch).
+    pub fn client(&self) -> ClientId {
+        match self {
+            ToServer::Want { client, .. }
+            | ToServer::Done { client, .. }
+            | ToServer::Failed { client, .. }
+            | ToServer::Released { client, .. }
+            | ToServer::Heartbeat { client }
+            | ToServer::Drained { client, .. }
+            | ToServer::Bye { client, .. } => *client,
+            ToServer::Ambient(b) => b.origin,
+        }
+    }
+}
+
 /// Messages to the scanline-relay.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ToRelay {

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use actix::prelude::*;
-use common::{pixel, random_costs, renderers, Tally};
+use common::{pixel, random_costs, renderers, Probe, Tally};
 use radfarm_actors::layout::uniform_bars;
 use radfarm_actors::messages::{Hello, ToClient, ToServer, PROTOCOL_VERSION};
 use radfarm_actors::remote::{
@@ -22,22 +22,9 @@ use radfarm_actors::remote::{
 };
 use radfarm_actors::server::{Admit, GetStatus, Server, ServerConfig, ServerHandle};
 use radfarm_actors::{Blob, ClientConfig, ClientId, Job, LocalJob, StrategyConfig, WindowOrder};
-use tokio::sync::mpsc::{unbounded_channel, UnboundedSender};
+use tokio::sync::mpsc::unbounded_channel;
 
 const T: Duration = Duration::from_secs(60);
-
-struct Probe(UnboundedSender<ToClient>);
-
-impl Actor for Probe {
-    type Context = Context<Self>;
-}
-
-impl Handler<ToClient> for Probe {
-    type Result = ();
-    fn handle(&mut self, msg: ToClient, _: &mut Context<Self>) {
-        let _ = self.0.send(msg);
-    }
-}
 
 fn transport(name: &str, actors: Directory) -> TransportConfig {
     let mut cfg = TransportConfig::new(NodeId::new(name), None, actors);

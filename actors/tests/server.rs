@@ -3,9 +3,12 @@
 //! handed to another, and its late result is refused without touching the
 //! image; a bad protocol version is refused at admission.
 
+mod common;
+
 use std::time::Duration;
 
 use actix::prelude::*;
+use common::Probe;
 use radfarm_actors::layout::uniform_bars;
 use radfarm_actors::messages::{Hello, ToClient, ToServer, PROTOCOL_VERSION};
 use radfarm_actors::server::{Admit, Server, ServerConfig};
@@ -13,20 +16,7 @@ use radfarm_actors::{
     ClientId, ClientStats, Job, JobError, Piece, PieceCounters, PieceId, PixelBlock,
     StrategyConfig, WindowOrder,
 };
-use tokio::sync::mpsc::{unbounded_channel, UnboundedReceiver, UnboundedSender};
-
-struct Probe(UnboundedSender<ToClient>);
-
-impl Actor for Probe {
-    type Context = Context<Self>;
-}
-
-impl Handler<ToClient> for Probe {
-    type Result = ();
-    fn handle(&mut self, msg: ToClient, _: &mut Context<Self>) {
-        let _ = self.0.send(msg);
-    }
-}
+use tokio::sync::mpsc::{unbounded_channel, UnboundedReceiver};
 
 fn job() -> Job {
     let strategy = StrategyConfig::Window {

@@ -225,7 +225,7 @@ impl Router {
             return self.drop_conn(conn, "too many messages while joining".into());
         }
         let fault = match envelope.body {
-            Mail::Server(m) if client.is_some() && sender(&m) == client => {
+            Mail::Server(m) if client.is_some() && Some(m.client()) == client => {
                 c.finished |= matches!(m, ToServer::Bye { .. });
                 self.server.do_send(m);
                 None
@@ -266,7 +266,7 @@ impl Router {
             Mail::Join { .. } if joined || c.joining => return Some("a second join"),
             Mail::Join { .. } => c.joining = true,
             Mail::Setup | Mail::Status => {}
-            Mail::Server(m) if joined && sender(m) == own => {}
+            Mail::Server(m) if joined && Some(m.client()) == own => {}
             Mail::Relay(m) if joined && relay_sender(m) == own => {}
             _ => return Some("a request a worker may not make"),
         }
@@ -340,20 +340,6 @@ impl Router {
 
 fn reply<T: Serialize>(answer: &T) -> Result<Blob, rmp_serde::encode::Error> {
     rmp_serde::to_vec(answer).map(Blob)
-}
-
-/// The client a message to the server comes from.
-fn sender(m: &ToServer) -> Option<ClientId> {
-    Some(match m {
-        ToServer::Want { client, .. }
-        | ToServer::Done { client, .. }
-        | ToServer::Failed { client, .. }
-        | ToServer::Released { client, .. }
-        | ToServer::Heartbeat { client }
-        | ToServer::Drained { client, .. }
-        | ToServer::Bye { client, .. } => *client,
-        ToServer::Ambient(b) => b.origin,
-    })
 }
 
 /// The client a message to the relay comes from (a worker may only publish).

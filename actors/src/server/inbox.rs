@@ -116,16 +116,7 @@ impl Handler<ToServer> for Server {
     type Result = ();
 
     fn handle(&mut self, msg: ToServer, ctx: &mut Context<Self>) {
-        let from = match &msg {
-            ToServer::Want { client, .. }
-            | ToServer::Done { client, .. }
-            | ToServer::Failed { client, .. }
-            | ToServer::Released { client, .. }
-            | ToServer::Heartbeat { client }
-            | ToServer::Drained { client, .. }
-            | ToServer::Bye { client, .. } => *client,
-            ToServer::Ambient(b) => b.origin,
-        };
+        let from = msg.client();
         let Some(m) = self.members.get_mut(&from) else {
             return;
         };

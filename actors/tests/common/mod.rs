@@ -274,3 +274,18 @@ impl PieceRenderer for Synth {
 pub fn hang_channel() -> (Sender<()>, Receiver<()>) {
     crossbeam_channel::unbounded()
 }
+
+/// A hand-made client for server tests: forwards every message it gets to
+/// the test's channel.
+pub struct Probe(pub tokio::sync::mpsc::UnboundedSender<radfarm_actors::messages::ToClient>);
+
+impl actix::Actor for Probe {
+    type Context = actix::Context<Self>;
+}
+
+impl actix::Handler<radfarm_actors::messages::ToClient> for Probe {
+    type Result = ();
+    fn handle(&mut self, msg: radfarm_actors::messages::ToClient, _: &mut actix::Context<Self>) {
+        let _ = self.0.send(msg);
+    }
+}
