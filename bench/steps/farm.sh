@@ -25,7 +25,7 @@ done
 # shellcheck disable=SC2086
 ours $scene $view "$fw/costmap.hdr" $FARM_OPTS "${sz[@]}" --threads 1 --cost-map "$fw/cost.json" > /dev/null
 "$render" simulate "$fw/cost.json" --clients "$SIM_CLIENTS" \
-  --windows "$(IFS=,; echo "${WINDOWS[*]}")" > "$out/simulate.txt"
+  --windows "$(IFS=,; echo "${WINDOWS[*]}")" --order backward,forward > "$out/simulate.txt"
 map_rays=$(json_get "$fw/costmap.json" rays.total)
 # sim NAME CLIENTS: the simulated speedup of strategy NAME.
 sim() { awk -v n="$1" -v p="$2" '$1 == n && $2 == p { print $3 }' "$out/simulate.txt"; }
@@ -88,7 +88,7 @@ header table6.csv "windows,clients,rays,speedup,source"
 for n in "${WINDOWS[@]}"; do
   row table6.csv "$n" 2 "$(measured "window-$n")" measured
   for p in ${SIM_CLIENTS//,/ }; do
-    row table6.csv "$n" "$p" "$map_rays" "$(sim "window-$n" "$p")" simulated
+    row table6.csv "$n" "$p" "$map_rays" "$(sim "window-${n}b" "$p")" simulated
   done
 done
 unset ftimes
