@@ -5,7 +5,8 @@
 #   bench/run.sh quick   # small pictures, every table with its rows (<= 5 min)
 #   bench/run.sh full    # the figures for BENCHMARKS.md (<= 60 min, ~35)
 # Environment:
-#   BENCH_SCALE=F     multiplies every picture size (e.g. 0.25 for a fast full)
+#   BENCH_SCALE=F     multiplies every picture size (full at 2 makes 256x256
+#                     error sweeps and 512x512 farm runs; not timed end to end)
 #   BENCH_REPS=N      timed repeats (interleaved; medians are quoted)
 #   BENCH_PROFILE=dev use the debug build (CI: `cargo test` built it)
 #   BENCH_OUT=DIR     where CSVs, plots and BENCHMARKS.md go instead
@@ -32,14 +33,14 @@ case $mode in
     ;;
   full)
     SCENES=(cornell:front conference:overview)
-    SIZE=$(scale 256)
+    SIZE=$(scale 128)
     REF="-ab 2 -ad 1024 -as 256 -aa .1 -ar 128" # bench/ambient.sh's: one cache
     SETTINGS=("-ab 1 -ad 64 -as 16 -aa .4" "-ab 1 -ad 128 -as 32 -aa .3"
       "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
     REPS=${BENCH_REPS:-3}
-    FARM_SIZE=$(scale 512)
+    FARM_SIZE=$(scale 256)
     FARM_OPTS="-ab 1 -ad 256 -as 64 -aa .15"
-    ANIM_SIZE=$(scale 256)
+    ANIM_SIZE=$(scale 128)
     ;;
   *)
     echo "usage: bench/run.sh quick|full" >&2
