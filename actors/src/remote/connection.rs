@@ -119,10 +119,9 @@ impl<T: Serialize> Peer<T> {
         self.send_frame(encode_message(envelope)?).await
     }
 
-    /// Queues a message encoded once by [`super::encode_message`], so one
-    /// encoding can go to many peers. A frame over the cap fails this send
-    /// only.
-    pub async fn send_frame(&self, frame: Bytes) -> Result<(), TransportError> {
+    /// Whether `frame` may be queued: the connection is up and the frame
+    /// is within the cap (a frame over it fails this send only).
+    fn check_frame(&self, frame: &Bytes) -> Result<(), TransportError> {
         if self.down.load(Ordering::Acquire) {
             return Err(TransportError::NotConnected);
         }
@@ -132,6 +131,14 @@ impl<T: Serialize> Peer<T> {
                 cap: self.cap,
             });
         }
+        Ok(())
+    }
+
+    /// Queues a message encoded once by [`super::encode_message`], so one
+    /// encoding can go to many peers. A frame over the cap fails this send
+    /// only.
+    pub async fn send_frame(&self, frame: Bytes) -> Result<(), TransportError> {
+        self.check_frame(&frame)?;
         self.tx
             .send(Outbound::Frame(frame))
             .await
@@ -142,15 +149,7 @@ impl<T: Serialize> Peer<T> {
     /// A full queue means the peer cannot keep up: the frame is refused
     /// ([`TransportError::Overloaded`]) and the connection is closed.
     pub fn try_send_frame(&self, frame: Bytes) -> Result<(), TransportError> {
-        if self.down.load(Ordering::Acquire) {
-            return Err(TransportError::NotConnected);
-        }
-        if frame.len() > self.cap {
-            return Err(TransportError::MessageTooLarge {
-                len: frame.len(),
-                cap: self.cap,
-            });
-        }
+        self.check_frame(&frame)?;
         match self.tx.try_send(Outbound::Frame(frame)) {
             Ok(()) => Ok(()),
             Err(mpsc::error::TrySendError::Closed(_)) => Err(TransportError::NotConnected),
