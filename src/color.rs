@@ -12,6 +12,13 @@ pub fn bright(c: Color) -> f64 {
     0.265 * c.x + 0.670 * c.y + 0.065 * c.z
 }
 
+/// The plain mean of the three channels (Radiance 6's `scolor_mean`),
+/// which its ambient Hessian normalises by since spectral rendering.
+#[inline]
+pub fn mean(c: Color) -> f64 {
+    (c.x + c.y + c.z) / 3.0
+}
+
 /// Luminous efficacy of white light in Radiance, lumens per watt (`WHTEFFICACY`).
 pub const WHTEFFICACY: f64 = 179.0;
 

@@ -11,7 +11,7 @@ use super::lookup::AmbientQuery;
 use super::params::AmbientParams;
 use super::record::AmbientRecord;
 use super::{AVGREFL, FTINY};
-use crate::color::{bright, Color};
+use crate::color::{mean, Color};
 use crate::random::RandomKey;
 use crate::raytrace::Ray;
 use glam::DVec3;
@@ -99,14 +99,16 @@ fn clamp_radii(params: &AmbientParams, mut ra: [f64; 2], pg: [f64; 2], wt: f64) 
 fn record_from(params: &AmbientParams, mut h: Hemi, q: &AmbientQuery, wt: f64) -> Computed {
     let value = h.acol / AVGREFL;
     let n2 = (h.ns * h.ns) as f64;
-    let b = bright(h.acol);
+    // Normalised by the channel mean, as Radiance 6.0's `doambient`
+    // (5.x used the luminance).
+    let b = mean(h.acol);
     let (scale, k, with_grads) = if b > FTINY {
         (0.99 * n2 / b, 0.01, true)
     } else {
         (0.0, 1.0, false)
     };
     for s in &mut h.sa {
-        s.y = bright(s.v) * scale + k;
+        s.y = mean(s.v) * scale + k;
     }
     let (hess, grad) = hessian_and_gradient(&h);
     let mut uv = [h.ux, h.uy];
@@ -209,12 +211,12 @@ pub fn compute_value(
     let mut acol = h.acol;
     let textured = q.normal.dot(q.shading_normal) < 0.9999;
     if textured && h.sample_ok > 0 && h.ns >= MINADIV {
-        let b = bright(acol);
+        let b = mean(acol);
         if b > FTINY {
             let mut h = h;
             let scale = 0.99 * (h.ns * h.ns) as f64 / b;
             for s in &mut h.sa {
-                s.y = bright(s.v) * scale + 0.01;
+                s.y = mean(s.v) * scale + 0.01;
             }
             let uv = [h.ux, h.uy];
             let dg = dir_gradient(&h, &uv);

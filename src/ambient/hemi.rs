@@ -1,7 +1,9 @@
 //! Sampling the hemisphere over a point in stratified divisions, with
 //! super-samples where neighbouring divisions disagree (ambcomp.c's
 //! `samp_hemi`, `ambsample`, `ambcollision`, `getambdiffs`,
-//! `ambsupersamp`). Random numbers come from the caller's key.
+//! `ambsupersamp`), as Radiance 6.0.1 has them: the peer, pyradiance
+//! 1.3.1, vendors that ambcomp.c although it calls itself 6.0a. Random
+//! numbers come from the caller's key.
 
 use super::compute::{AmbientSample, AmbientTracer};
 use super::params::AmbientParams;
@@ -14,6 +16,14 @@ use std::f64::consts::PI;
 
 /// Fewest divisions per axis when caching (Radiance's `MINADIV`).
 pub(crate) const MINADIV: usize = 7;
+
+/// The least spacing of first samples, in divisions (Radiance 6.0.1's
+/// `MINSDIST`).
+const MINSDIST: f64 = 0.2;
+
+/// How many new positions a colliding first sample may try before it is
+/// put in its division's middle (Radiance 6's 20 trade-ins).
+const MAXTRADES: u32 = 20;
 
 /// One division's sample (`AMBSAMP`).
 #[derive(Clone, Copy, Default)]
@@ -100,19 +110,22 @@ impl Hemi {
         i * self.ns + j
     }
 
-    /// Whether direction `dv` from the point comes within a quarter
-    /// division of a neighbour's first sample (`ambcollision`).
-    fn collides(&self, i: usize, j: usize, dv: DVec3) -> bool {
-        let t = (PI / 4.0) / self.ns as f64;
-        let cos_thresh = 1.0 - 0.5 * t * t;
+    /// Whether the disk point (x, y) of division (i, j) lies within a fifth
+    /// of a division (`MINSDIST`, as an area: π·0.2²/ns²) of a neighbour's
+    /// first sample, measured on the tangent-plane disk (Radiance 6's
+    /// `ambcollision`).
+    fn collides(&self, i: usize, j: usize, x: f64, y: f64) -> bool {
+        let ns = self.ns as f64;
+        let limit = PI * MINSDIST * MINSDIST / (ns * ns);
         for ii in i.saturating_sub(1)..=(i + 1).min(self.ns - 1) {
             for jj in j.saturating_sub(1)..=(j + 1).min(self.ns - 1) {
                 let ap = &self.sa[self.at(ii, jj)];
                 if (ii == i && jj == j) || ap.d <= 0.5 / FHUGE {
                     continue;
                 }
-                let avec = ap.p - self.pos;
-                if avec.dot(dv) >= cos_thresh * avec.length() {
+                let avec = (ap.p - self.pos).normalize();
+                let (dx, dy) = (avec.dot(self.ux) - x, avec.dot(self.uy) - y);
+                if dx * dx + dy * dy < limit {
                     return true;
                 }
             }
@@ -136,21 +149,36 @@ impl Hemi {
         } else {
             self.acoef.max_element().min(1.0)
         };
+        // A first sample too close to a neighbour's is moved: up to 20
+        // fresh positions, then one in the division's middle, unchecked
+        // (Radiance 6 trades the position in at a global "lot" of earlier
+        // rejects instead; that depends on the order of all hemispheres
+        // before, which the key must not, so ours draws from the key).
         let (mut s0, mut s1) = (key.get(0), key.get(1));
-        let mut tries = 0;
-        let dir = loop {
-            let (x, y) = square_to_disk(
+        let to_disk = |s0: f64, s1: f64| {
+            square_to_disk(
                 (j as f64 + s1) / self.ns as f64,
                 (i as f64 + s0) / self.ns as f64,
-            );
-            let zd = (1.0 - x * x - y * y).max(0.0).sqrt();
-            let dir = (self.ux * x + self.uy * y + self.normal * zd).normalize();
-            if n != 0 || tries >= 64 || !self.collides(i, j, dir) {
-                break dir;
-            }
-            tries += 1;
-            (s0, s1) = (key.get(2 * tries), key.get(2 * tries + 1));
+            )
         };
+        let (mut x, mut y) = to_disk(s0, s1);
+        if n == 0 && self.ns >= 4 {
+            for tries in 1..=MAXTRADES + 1 {
+                if !self.collides(i, j, x, y) {
+                    break;
+                }
+                if tries <= MAXTRADES {
+                    (s0, s1) = (key.get(2 * tries), key.get(2 * tries + 1));
+                } else {
+                    let m = 1.0 - 2.0 * MINSDIST;
+                    s0 = MINSDIST + m * key.get(2 * tries);
+                    s1 = MINSDIST + m * key.get(2 * tries + 1);
+                }
+                (x, y) = to_disk(s0, s1);
+            }
+        }
+        let zd = (1.0 - x * x - y * y).max(0.0).sqrt();
+        let dir = (self.ux * x + self.uy * y + self.normal * zd).normalize();
         let s = AmbientSample {
             ray: Ray::new(self.pos, dir),
             weight: self.weight * rw.min(1.0),
@@ -187,19 +215,21 @@ impl Hemi {
         true
     }
 
-    /// Each division's squared relative brightness difference to its
-    /// neighbours (`getambdiffs`), an estimate of its variance.
+    /// Each division's estimated variance (`getambdiffs` as Radiance 6.0
+    /// has it): the squared relative brightness differences to its
+    /// neighbours (above, behind, diagonal), scaled to six neighbours'
+    /// worth at the edges and corners, then blurred so that a division
+    /// keeps half of its estimate and gets an eighth of each neighbour's.
+    /// Without the blur, super-samples pile onto the one division on the
+    /// bright side of an edge (a window seen from the floor), and the
+    /// extreme first samples they refine leave the hemisphere biased dark.
     fn diffs(&self) -> Vec<f64> {
         let ns = self.ns;
-        let normf = 1.0 / bright(self.acoef);
+        let normf = 1.0 / (bright(self.acoef) + FTINY);
         let mut e = vec![0.0; ns * ns];
         let diff = |b: f64, b1: f64| {
             let d = b - b1;
-            if b + b1 > 0.0 {
-                d * d * normf / (b + b1)
-            } else {
-                0.0
-            }
+            d * d * normf / (b + b1 + FTINY)
         };
         for i in 0..ns {
             for j in 0..ns {
@@ -223,14 +253,14 @@ impl Hemi {
             }
         }
         for k in [0, ns - 1, (ns - 1) * ns, ns * ns - 1] {
-            e[k] *= 8.0 / 3.0;
+            e[k] *= 6.0 / 3.0;
         }
         for i in 1..ns - 1 {
             for k in [i * ns, i * ns + ns - 1, i, (ns - 1) * ns + i] {
-                e[k] *= 8.0 / 5.0;
+                e[k] *= 6.0 / 5.0;
             }
         }
-        e
+        blur(&e, ns)
     }
 
     /// Spends `cnt` extra samples on the divisions in proportion to their
@@ -261,17 +291,34 @@ impl Hemi {
     }
 }
 
+/// The blur of Radiance 6.0's `getambdiffs`, over the divisions that have
+/// a neighbour after them in both directions: each keeps half of its own
+/// estimate and passes an eighth to the division after it in each
+/// direction, taking an eighth of theirs. The last row and column keep
+/// none of their own estimate (an eighth of it goes back to the division
+/// before them) and get only an eighth of that division's, as in Radiance.
+fn blur(e: &[f64], ns: usize) -> Vec<f64> {
+    let mut out = vec![0.0; ns * ns];
+    for i in 0..ns - 1 {
+        for j in 0..ns - 1 {
+            let k = i * ns + j;
+            out[k] += 0.5 * e[k] + 0.125 * (e[k + 1] + e[k + ns]);
+            out[k + 1] += 0.125 * e[k];
+            out[k + ns] += 0.125 * e[k];
+        }
+    }
+    out
+}
+
 /// Whether `n` super-samples are spent on a hemisphere of `ns` × `ns`
-/// divisions: more than 8 (ambcomp.c's test) and at least four per row of
-/// divisions. The second condition is Radiance 6.0a's as it behaves (the
-/// published 2021 ambcomp.c has only the first): measured with rpict 6.0a's
-/// ray counts on one pixel, at `-ad 81, 256` (9 and 16 divisions per
-/// axis) super-sampling starts at `-as 36, 64`, and at the second bounce's
-/// 11 divisions (`-ad 256`, weight 0.5) at `-as 88` (44 super-samples).
-/// Without it every second-bounce hemisphere of a `-ad 256 -as 64` render
-/// is super-sampled, whose bias (super-samples go where the first samples
-/// were extreme) darkened the conference room by 3 to 7% against its
-/// converged reference while rpict's stayed within 2%.
+/// divisions: more than 8 and at least four per row of divisions. The
+/// second condition is Radiance's since April 2024 (the 2021 ambcomp.c
+/// has only the first); rpict 6.0a's ray counts on one pixel show it too:
+/// at `-ad 81, 256` (9 and 16 divisions per axis) super-sampling starts at
+/// `-as 36, 64`, and at the second bounce's 11 divisions (`-ad 256`,
+/// weight 0.5) at `-as 88` (44 super-samples). Without it every
+/// second-bounce hemisphere of a `-ad 256 -as 64` render is super-sampled,
+/// whose bias darkened the conference room by 3 to 7%.
 pub(crate) fn super_samples_pay(n: i64, ns: usize) -> bool {
     n > 8 && n >= 4 * ns as i64
 }
@@ -343,4 +390,86 @@ pub(crate) fn sample_hemisphere(
         0
     };
     Some((h, extra))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{blur, sample_hemisphere, MINSDIST};
+    use crate::ambient::params::AmbientParams;
+    use crate::ambient::tests_compute::tracer;
+    use crate::color::Color;
+    use crate::random::RandomKey;
+    use glam::DVec3;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn first_samples_keep_a_fifth_of_a_division_apart() {
+        let params = AmbientParams::for_scene(10.0);
+        let mut t = tracer(|_, _| (Color::splat(0.5), 2.0));
+        let (h, _) = sample_hemisphere(
+            &params,
+            DVec3::ZERO,
+            DVec3::Z,
+            0,
+            1.0,
+            Color::ONE,
+            1.0,
+            RandomKey::pixel(0, 4, 5, 6),
+            &mut t,
+        )
+        .expect("sampled");
+        let ns = h.ns;
+        assert!(ns >= 16, "{ns} divisions per axis");
+        let disk = |k: usize| {
+            let d = (h.sa[k].p - h.pos).normalize();
+            (d.dot(h.ux), d.dot(h.uy))
+        };
+        let (mut closest, mut within_old) = (f64::INFINITY, 0);
+        for i in 0..ns {
+            for j in 0..ns {
+                for (ii, jj) in [(i + 1, j), (i, j + 1), (i + 1, j + 1)] {
+                    if ii >= ns || jj >= ns {
+                        continue;
+                    }
+                    let (a, b) = (disk(i * ns + j), disk(ii * ns + jj));
+                    let dist = ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt() * ns as f64;
+                    closest = closest.min(dist);
+                    // Radiance 5's spacing: a quarter of pi over ns radians.
+                    within_old += usize::from(dist < PI / 4.0);
+                }
+            }
+        }
+        let spacing = (PI * MINSDIST * MINSDIST).sqrt();
+        assert!(closest >= spacing, "{closest} < {spacing} (in divisions)");
+        assert!(within_old > 0, "no pair within Radiance 5's wider spacing");
+    }
+
+    #[test]
+    fn blur_keeps_half_and_gives_an_eighth_to_each_neighbour() {
+        // One estimate in the middle of 4 x 4 divisions.
+        let mut e = vec![0.0; 16];
+        e[5] = 8.0;
+        let b = blur(&e, 4);
+        let want = [
+            0.0, 1.0, 0.0, 0.0, //
+            1.0, 4.0, 1.0, 0.0, //
+            0.0, 1.0, 0.0, 0.0, //
+            0.0, 0.0, 0.0, 0.0,
+        ];
+        assert_eq!(b, want);
+        // An estimate in the last row or column is not kept: an eighth of
+        // it goes to the division before it, and the last corner's is lost.
+        let mut e = vec![0.0; 16];
+        e[7] = 8.0;
+        e[13] = 8.0;
+        e[15] = 8.0;
+        let mut want = vec![0.0; 16];
+        want[6] = 1.0;
+        want[9] = 1.0;
+        assert_eq!(blur(&e, 4), want);
+        let mut e = vec![0.0; 16];
+        e[10] = 8.0;
+        let b = blur(&e, 4);
+        assert_eq!((b[10], b[11], b[14], b[6], b[9]), (4.0, 1.0, 1.0, 1.0, 1.0));
+    }
 }
