@@ -223,7 +223,7 @@ impl FarmRenderer {
         let _ = take_counts();
         self.take_sink(io);
         let rays = self.rays(piece.frame).map_err(|e| fail(piece, e))?;
-        let mut memo = Memo::new();
+        let mut memo = Memo::for_area(&self.params, piece.rect.width(), piece.rect.height());
         match &piece.kind {
             PieceKind::Window => {
                 let r = piece.rect;

@@ -3,7 +3,7 @@
 
 use super::PixelSource;
 use crate::color::Color;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// Whether two colours differ by more than the fraction `md` in any
 /// channel, relative to the smaller side (Radiance's `bigdiff`).
@@ -14,10 +14,12 @@ pub fn bigdiff(c1: Color, c2: Color, md: f64) -> bool {
 /// Traced pixel values memoised per (x, y) of one frame: a pixel traced
 /// once is never traced again through the same memo. One memo per client
 /// and frame lets a speculative piece be reconciled by tracing only the
-/// pixels the true sampling adds.
+/// pixels the true sampling adds. Keyed with the Fx hash: the default
+/// SipHash and the table's regrowth cost 5-7% of a cheap render (Cornell
+/// at `-ab 1`, perf).
 #[derive(Clone, Debug, Default)]
 pub struct Memo {
-    values: HashMap<(u32, u32), Color>,
+    values: FxHashMap<(u32, u32), Color>,
     traced: u64,
 }
 
@@ -25,6 +27,17 @@ impl Memo {
     /// An empty memo.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An empty memo with room for the pixels rpict's sampling traces in
+    /// a `width` x `rows` area: every `hstep`-th pixel of every `ystep`-th
+    /// row, twice over for the refinement between them.
+    pub fn for_area(params: &super::PictParams, width: u32, rows: u32) -> Self {
+        let n = u64::from(width) * u64::from(rows) * 2 / u64::from(params.hstep() * params.ystep());
+        Memo {
+            values: FxHashMap::with_capacity_and_hasher(n as usize, Default::default()),
+            traced: 0,
+        }
     }
 
     /// Primary rays traced through this memo so far (one per pixel).

@@ -303,7 +303,7 @@ pub fn render_frame(
     use crate::pict;
     let _ = crate::raytrace::take_counts();
     let bars = pict::scanbars(params);
-    let mut memo = pict::Memo::new();
+    let mut memo = pict::Memo::for_area(params, params.width, params.height);
     let mut image = crate::image::Image::new(params.width as usize, params.height as usize);
     let mut above = None;
     let mut counts = crate::raytrace::RayCounts::default();

@@ -214,7 +214,8 @@ fn render_share(
         }
     };
     while let Some(job) = queue.take() {
-        let mut memo = Memo::new();
+        let rows = (job.bars.len() as u32 + 1) * params.ystep();
+        let mut memo = Memo::for_area(params, params.width, rows);
         let outs = group_pass(rays, params, &job.bars, None, &mut memo, Some(progress));
         pending.push_back(Pending { job, outs, memo });
         drain(&mut pending, false);
