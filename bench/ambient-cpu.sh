@@ -5,9 +5,9 @@
 # (and a second radfarm binary $BASE if given, e.g. the main branch's, so
 # that old and new are timed in the same run), errors against the quiet
 # references after box reduction to 128x128: lib.sh's cached `reference`
-# at bench/ambient.sh's quiet settings (Cornell -ab 2 -ad 1024 -as 256 at
-# 256x256; the conference room -ab 2 -ad 4096 -as 1024 at 512x512; both
-# -aa .1 -ar 128 -ps 1), made on first use.
+# at bench/run.sh full's settings (Cornell -ab 2 -ad 2048, the conference
+# room -ab 2 -ad 8192; both -as 0 -aa .1 -ar 128 -ps 1 at 256x256, so the
+# cache is shared with it), made on first use.
 #   bench/ambient-cpu.sh                 # prints the table
 #   BASE=/path/to/old/render ROUNDS=3 bench/ambient-cpu.sh
 # Every run: 256x256, -ps 4 (rpict's default), -lw 1e-4 on both sides
@@ -35,8 +35,8 @@ for spec in cornell:front conference:overview; do
   scene=${spec%%:*}; view=${spec##*:}
   dir=$root/scenes/$scene
   case $scene in
-    conference) r="-ab 2 -ad 4096 -as 1024 -aa .1 -ar 128 -x 512 -y 512" ;;
-    *) r="-ab 2 -ad 1024 -as 256 -aa .1 -ar 128 -x 256 -y 256" ;;
+    conference) r="-ab 2 -ad 8192 -as 0 -aa .1 -ar 128 -x 256 -y 256" ;;
+    *) r="-ab 2 -ad 2048 -as 0 -aa .1 -ar 128 -x 256 -y 256" ;;
   esac
   ref=$(reference "$scene" "$view" "$r -ps 1")
   (cd "$dir" && oconv "$scene.rad" > "$out/$scene.oct")

@@ -4,7 +4,7 @@
 # (a) a reference per room (Cornell, conference): radfarm at far higher
 #     quality than any tested setting (Cornell: $REF at 256x256; the
 #     conference room, which is noisier: $REF_CONFERENCE at
-#     ${REF_SIZE_CONFERENCE}x$REF_SIZE_CONFERENCE, halves 1.6% apart), -ps 1, as two halves
+#     ${REF_SIZE_CONFERENCE}x$REF_SIZE_CONFERENCE; both -as 0: super-samples bias), -ps 1, as two halves
 #     with different --seed (their difference is the reference's noise),
 #     averaged with pcomb; and rpict at the same settings against it.
 # (b) speed against error: three settings from draft to high, radfarm
@@ -22,9 +22,9 @@ set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 bench_setup ambient release
 
-REF=${REF:-"-ab 2 -ad 1024 -as 256 -aa .1 -ar 128"}
-REF_CONFERENCE=${REF_CONFERENCE:-"-ab 2 -ad 4096 -as 1024 -aa .1 -ar 128"}
-REF_SIZE_CONFERENCE=${REF_SIZE_CONFERENCE:-512}
+REF=${REF:-"-ab 2 -ad 2048 -as 0 -aa .1 -ar 128"}
+REF_CONFERENCE=${REF_CONFERENCE:-"-ab 2 -ad 8192 -as 0 -aa .1 -ar 128"}
+REF_SIZE_CONFERENCE=${REF_SIZE_CONFERENCE:-256}
 SETTINGS=("-ab 1 -ad 128 -as 32 -aa .3" "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
 scenes=(cornell:front conference:overview)
 fig() { figure "$@"; }

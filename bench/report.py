@@ -94,13 +94,22 @@ def headline(out, m):
                      f"radfarm's error <= rtrace's at {le} of {len(pairs)} settings"))
     refs = read(out, "references.csv")
     for s in scenes:
-        halves = [num(r["mean_rel"]) for r in refs if r["scene"] == s and "half" in r["comparison"]][0]
-        rp = [num(r["mean_rel"]) for r in refs if r["scene"] == s and "rpict" in r["comparison"]][0]
+        halves = [num(r["mean_rel"]) for r in refs
+                  if r["scene"] == s and r["comparison"].startswith("radfarm half")][0]
+        rp = [num(r["mean_rel"]) for r in refs
+              if r["scene"] == s and r["comparison"] == "rpict vs the reference"][0]
+        rph = [num(r["mean_rel"]) for r in refs
+               if r["scene"] == s and r["comparison"].startswith("rpict vs radfarm half")]
         rows.append((f"{s}: reference, half against half (mean rel. error)", halves, "<= 0.03", "-",
                      "the reference's own noise"))
         rows.append((f"{s}: rpict's picture at the reference's options against the reference",
                      rp, f"within the noise ({halves:.4f})", "-",
-                     "one rpict picture against the mean of two halves"))
+                     "one rpict picture against the mean of two halves (the same estimate "
+                     f"would give {0.87 * halves:.4f})"))
+        if rph:
+            rows.append((f"{s}: rpict's picture against each half, mean",
+                         sum(rph) / len(rph), f"half against half ({halves:.4f})", "-",
+                         "the same estimate would give the halves' figure"))
     th = read(out, "threads.csv")
     for r in th:
         if int(r["threads"]) > 1:
@@ -181,7 +190,8 @@ def write(out, md):
                "target/bench-cache (key: the scene's files, view, options).\n\n")
     doc.append(table(["scene", "comparison", "mean rel. error", "rel. RMSE", "time (s)"],
                      [(r["scene"], r["comparison"], num(r["mean_rel"]), num(r["rel_rmse"]),
-                       num(r["time_s"])) for r in read(out, "references.csv")]))
+                       num(r["time_s"]) if r["time_s"] != "-" else "-")
+                      for r in read(out, "references.csv")]))
 
     et = read(out, "error_time.csv")
     doc.append(f"\n## Error against time\n\n{m['size']}x{m['size']} pictures (rpict's -ps 4 for "

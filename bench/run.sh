@@ -40,12 +40,16 @@ case $mode in
   full)
     SCENES=(cornell:front conference:overview)
     SIZE=$(scale 128)
-    REF="-ab 2 -ad 1024 -as 256 -aa .1 -ar 128"
-    # The references are made at twice the size, so that box reduction to
-    # 128x128 averages 4 pixels each, and the conference room's with 4x the
-    # divisions: at 128x128 -ad 1024 its halves were 6% apart (issue 4 asks
-    # for at most 3%); Cornell's were 3.2%.
-    declare -A REF_OPTS=([conference]="-ab 2 -ad 4096 -as 1024 -aa .1 -ar 128")
+    # The references: at twice the size, so that box reduction to 128x128
+    # averages 4 pixels each; without super-samples (-as 0): they refine
+    # the divisions whose first samples stood out, which biases the
+    # estimate (Radiance's ambcomp.c says so), so a reference made with
+    # them carries the bias of the settings it is meant to judge. The
+    # divisions are raised instead. At 128x128
+    # -ad 1024 the conference room's halves were 6% apart (issue 4 asks
+    # for at most 3%): it gets 8x the divisions.
+    REF="-ab 2 -ad 2048 -as 0 -aa .1 -ar 128"
+    declare -A REF_OPTS=([conference]="-ab 2 -ad 8192 -as 0 -aa .1 -ar 128")
     REF_SIZE=$(scale 256)
     SETTINGS=("-ab 1 -ad 64 -as 16 -aa .4" "-ab 1 -ad 128 -as 32 -aa .3"
       "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")

@@ -14,6 +14,15 @@ for spec in "${SCENES[@]}"; do
     "$(figure "$rd/halves.txt" rel_rmse)" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a + b }')"
   row references.csv "$scene" "rpict vs the reference" "$(figure "$rd/rpict.txt" mean_rel_error)" \
     "$(figure "$rd/rpict.txt" rel_rmse)" "$tr"
+  # rpict's picture against each half, to set beside half against half:
+  # were rpict's picture a third sample of the same estimate, each would
+  # equal the halves' figure.
+  for h in 1 2; do
+    compare_ref "$rd/rpict.hdr" "$rd/half$h.hdr" "$work/rpict-half$h-$scene.txt"
+    row references.csv "$scene" "rpict vs radfarm half seed $h" \
+      "$(figure "$work/rpict-half$h-$scene.txt" mean_rel_error)" \
+      "$(figure "$work/rpict-half$h-$scene.txt" rel_rmse)" "$tr"
+  done
 
   declare -A times=()
   for rep in $(seq "$REPS"); do
