@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sharing the ambient cache between local clients (issue 6): total rays and
 # wall time of `--clients 4` with --ambient-share on and off, for window
-# (64, 1024, 4096), static and scanbar, against the sequential render (the
-# floor sharing can reach) and one client; runs interleaved on/off.
+# (64, 1024, 4096 served backward, the default; 1024 and 4096 also in random
+# order), static and scanbar, against the sequential render (the floor
+# sharing can reach); runs interleaved on/off.
 #   bench/share.sh                 # -ab 1, 256x256 (fitted 256x176)
 #   AB=2 SIZE=512 bench/share.sh
 set -euo pipefail
@@ -25,11 +26,18 @@ run() { # NAME ARGS...
 }
 echo "conference overview -ab $AB ${SIZE}x$SIZE, $CLIENTS clients: rays_total rays_ambient rays_shadow wall_s"
 run sequential --threads 1
-for s in window:64 window:1024 window:4096 static scanbar; do
-  strat=${s%%:*}
+for s in window:64 window:1024 window:4096 window:1024:random window:4096:random static scanbar; do
+  IFS=: read -r strat n order <<< "$s"
   args=(--strategy "$strat" --clients "$CLIENTS")
-  [ "$strat" = window ] && args+=(--windows "${s#*:}")
+  [ "$strat" = window ] && args+=(--windows "$n" --order "${order:-backward}")
   for sh in on off; do
-    run "${s/:/-}-$sh" "${args[@]}" --ambient-share "$sh"
+    run "${s//:/-}-$sh" "${args[@]}" --ambient-share "$sh"
   done
+done
+# The share of rays saved, 1 - on/off, per strategy.
+for s in window-64 window-1024 window-4096 window-1024-random window-4096-random static scanbar; do
+  python3 -c "import json,sys
+on, off = (json.load(open(f))['rays']['total'] for f in sys.argv[2:])
+print(f'{sys.argv[1]:<26} {100 * (1 - on / off):.1f}% fewer rays with sharing')" \
+    "$s" "$work/$s-on.json" "$work/$s-off.json"
 done
