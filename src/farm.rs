@@ -358,6 +358,9 @@ impl PieceRenderer for FarmRenderer {
             .enumerate()
             .map(|(i, b)| {
                 let _ = take_counts();
+                // The shadow cache saves intersections; start each bar
+                // without it so its count is a function of the bar alone.
+                crate::render::forget_blockers();
                 for k in 0..rays_per_bar {
                     let key = RandomKey::pixel(frame, i as u32, k, u32::MAX);
                     let x = (key.get(0) * f64::from(self.params.width)) as u32;

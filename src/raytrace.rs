@@ -55,6 +55,17 @@ pub struct RayCounts {
     pub intersections: u64,
     /// View rays whose value was NaN or infinite (written as 0).
     pub nonfinite: u64,
+    /// Shadow rays first tested against the blocker the shadow cache
+    /// remembered for their source (render/obstruct.rs), and those it
+    /// stopped (then never traced through the BVH). Both are in `shadow`.
+    #[serde(default)]
+    pub shadow_cache_checks: u64,
+    #[serde(default)]
+    pub shadow_cache_hits: u64,
+    /// Shadow rays (in `shadow`) whose source was found blocked, by the
+    /// cache or by the full walk.
+    #[serde(default)]
+    pub shadow_blocked: u64,
 }
 
 impl RayCounts {
@@ -72,12 +83,16 @@ impl RayCounts {
         self.ambient += o.ambient;
         self.intersections += o.intersections;
         self.nonfinite += o.nonfinite;
+        self.shadow_cache_checks += o.shadow_cache_checks;
+        self.shadow_cache_hits += o.shadow_cache_hits;
+        self.shadow_blocked += o.shadow_blocked;
     }
 }
 
 thread_local! {
     static COUNTS: std::cell::Cell<RayCounts> = const { std::cell::Cell::new(RayCounts {
         primary: 0, shadow: 0, specular: 0, transmitted: 0, ambient: 0, intersections: 0, nonfinite: 0,
+        shadow_cache_checks: 0, shadow_cache_hits: 0, shadow_blocked: 0,
     }) };
 }
 

@@ -40,6 +40,19 @@ pub struct RenderStats {
     pub threads: usize,
     /// The ambient cache's work (zeros at `-ab 0`).
     pub ambient: AmbientStats,
+    /// The shadow cache's work (render/obstruct.rs).
+    pub shadow_cache: ShadowCacheStats,
+}
+
+/// The shadow cache's figures, as written under `"shadow_cache"`: shadow
+/// rays first tested against a remembered blocker (`checks`), those it
+/// stopped (`hits`), and all shadow rays found blocked (`blocked`, with
+/// the cache or without it).
+#[derive(Debug, Default, Serialize)]
+pub struct ShadowCacheStats {
+    pub checks: u64,
+    pub hits: u64,
+    pub blocked: u64,
 }
 
 /// The ambient calculation's figures, as written under `"ambient"`.
@@ -77,6 +90,11 @@ impl RenderStats {
             farm: None,
             threads: 1,
             ambient: AmbientStats::default(),
+            shadow_cache: ShadowCacheStats {
+                checks: c.shadow_cache_checks,
+                hits: c.shadow_cache_hits,
+                blocked: c.shadow_blocked,
+            },
         }
     }
 }

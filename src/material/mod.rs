@@ -35,7 +35,7 @@ mod trace;
 pub use light::{spot_out, spot_solid_angle};
 pub use options::RenderOptions;
 pub use ray::{ClipSet, RayState, RayType, MAXCLIP};
-pub use trace::{extinction, ray_value, shadow_transmission, SurfaceHit};
+pub use trace::{extinction, ray_value, shadow_pass_at, shadow_transmission, SurfaceHit};
 
 use crate::color::Color;
 use crate::raytrace::Ray;

@@ -132,16 +132,7 @@ pub fn shadow_transmission(
         if hit.surface == src.surface {
             return factor;
         }
-        let ctx = hit.context(&ray, &state);
-        let clipped = hit.modifier.is_some_and(|m| state.clip.contains(m));
-        let pass = match hit.material.and_then(|m| env.materials.get(m)) {
-            Some(mat) if !clipped => shadow_pass(mat, &ctx, env),
-            _ => ShadowPass::Through {
-                factor: Color::ONE,
-                dir: ray.dir,
-                state,
-            },
-        };
+        let (ctx, pass) = shadow_pass_at(env, &ray, &state, &hit);
         let ShadowPass::Through {
             factor: f,
             dir,
@@ -167,4 +158,28 @@ pub fn shadow_transmission(
         state = s;
     }
     Color::ZERO
+}
+
+/// How a shadow ray `ray` in `state` passes its hit `hit` (the shading
+/// context there, and [`shadow_pass`] of its material): a surface whose
+/// modifier is clipped, or that has no material, lets it through
+/// unchanged. The walk of [`shadow_transmission`] and the renderer's
+/// shadow cache both decide with this.
+pub fn shadow_pass_at(
+    env: &ShadeEnv,
+    ray: &Ray,
+    state: &RayState,
+    hit: &SurfaceHit,
+) -> (ShadeContext, ShadowPass) {
+    let ctx = hit.context(ray, state);
+    let clipped = hit.modifier.is_some_and(|m| state.clip.contains(m));
+    let pass = match hit.material.and_then(|m| env.materials.get(m)) {
+        Some(mat) if !clipped => shadow_pass(mat, &ctx, env),
+        _ => ShadowPass::Through {
+            factor: Color::ONE,
+            dir: ray.dir,
+            state: *state,
+        },
+    };
+    (ctx, pass)
 }

@@ -3,11 +3,16 @@
 //! `pixvalue` and raytrace.c's `rayvalue`/`raytrans` wired to the BVH;
 //! srcdraw.c's `drawsources` through `PixelSource::draw_sources`).
 //! The ambient calculation's side of the tracer is in `ambient.rs`, the
-//! multi-threaded frame in `threads.rs`.
+//! multi-threaded frame in `threads.rs`, the shadow cache (srcobstr.c) in
+//! `obstruct.rs`.
 
 mod ambient;
+mod obstruct;
+#[cfg(test)]
+mod obstruct_tests;
 mod threads;
 
+pub use obstruct::forget_blockers;
 pub use threads::{render_frame_threads, FrameProgress};
 
 use crate::accel::{Geometry, Hit};
@@ -36,6 +41,12 @@ pub struct Renderer {
     /// The ambient calculation and its cache under `-ab` above 0 (see
     /// [`Renderer::set_ambient`]); `None` gives the constant `-av`.
     pub ambient: Option<AmbientCalc>,
+    /// Shadow rays try the blocker last met for their source first
+    /// (obstruct.rs; Radiance's SHADCACHE). Only the time changes. On
+    /// unless the environment sets `RADFARM_SHADOW_CACHE=0`.
+    pub shadow_cache: bool,
+    /// The surfaces the shadow cache may remember.
+    blockers: obstruct::Blockers,
 }
 
 impl Renderer {
@@ -43,7 +54,7 @@ impl Renderer {
     pub fn new(scene: SceneDescription, opts: RenderOptions) -> Result<Self, SceneError> {
         let geometry = Geometry::build(&scene)?;
         let materials = MaterialTable::build(&scene)?;
-        let surface_mods = geometry
+        let surface_mods: Vec<_> = geometry
             .surfaces
             .iter()
             .map(|s| {
@@ -63,6 +74,7 @@ impl Renderer {
                 .map(|(i, s)| (u32::MAX - i as u32, s.prim)),
         );
         let sources = SourceSet::build(&scene, &materials, &ids)?;
+        let blockers = obstruct::Blockers::build(&materials, scene.primitives.len(), &surface_mods);
         Ok(Renderer {
             scene,
             geometry,
@@ -71,6 +83,8 @@ impl Renderer {
             surface_mods,
             opts,
             ambient: None,
+            shadow_cache: std::env::var_os("RADFARM_SHADOW_CACHE").is_none_or(|v| v != "0"),
+            blockers,
         })
     }
 
@@ -206,9 +220,26 @@ impl Tracer for BvhTracer<'_> {
         let r = self.renderer;
         count(|c| c.shadow += 1);
         let env = r.env();
-        shadow_transmission(&env, ray, leaving, tmax, state, |ray, l, t| {
-            r.intersect(ray, l, t)
-        })
+        let cached = state.source.filter(|_| r.shadow_cache);
+        if let Some(sn) = cached {
+            if r.cached_blocker_stops(&env, ray, leaving, tmax, state, sn) {
+                count(|c| c.shadow_blocked += 1);
+                return Color::ZERO;
+            }
+        }
+        let mut last = None;
+        let t = shadow_transmission(&env, ray, leaving, tmax, state, |ray, l, t| {
+            let hit = r.intersect(ray, l, t);
+            last = hit.map(|h| h.surface).or(last);
+            hit
+        });
+        if t == Color::ZERO {
+            count(|c| c.shadow_blocked += 1);
+            if let (Some(sn), Some(s)) = (cached, last) {
+                r.remember_blocker(sn, s);
+            }
+        }
+        t
     }
 
     fn random(&mut self, dim: u32) -> f64 {
