@@ -74,7 +74,13 @@ impl Renderer {
                 .map(|(i, s)| (u32::MAX - i as u32, s.prim)),
         );
         let sources = SourceSet::build(&scene, &materials, &ids)?;
-        let blockers = obstruct::Blockers::build(&materials, scene.primitives.len(), &surface_mods);
+        let blockers = obstruct::Blockers::build(
+            &materials,
+            scene.primitives.len(),
+            &surface_mods,
+            &sources,
+            geometry.scene_size(),
+        );
         Ok(Renderer {
             scene,
             geometry,
@@ -220,7 +226,10 @@ impl Tracer for BvhTracer<'_> {
         let r = self.renderer;
         count(|c| c.shadow += 1);
         let env = r.env();
-        let cached = state.source.filter(|_| r.shadow_cache);
+        let cached = state
+            .source
+            .filter(|_| r.shadow_cache)
+            .map(|sn| (sn, r.shadow_bin(sn, ray)));
         if let Some(sn) = cached {
             if r.cached_blocker_stops(&env, ray, leaving, tmax, state, sn) {
                 count(|c| c.shadow_blocked += 1);

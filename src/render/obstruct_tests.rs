@@ -5,7 +5,7 @@
 use super::obstruct::{forget_blockers, remember};
 use super::{BvhTracer, Renderer};
 use crate::color::Color;
-use crate::material::{RayState, RenderOptions};
+use crate::material::{RayState, RenderOptions, Tracer};
 use crate::random::RandomKey;
 use crate::raytrace::{take_counts, Ray};
 use crate::scene::{parse_str, LoadOptions};
@@ -42,11 +42,11 @@ fn scene(squares: &[(&str, f64)], extra: &str, bv: bool) -> Renderer {
 /// and whether the cache answered it.
 fn shadow_up(r: &Renderer, x: f64, z0: f64, cached: Option<u32>) -> (Color, bool) {
     forget_blockers();
+    let ray = Ray::new(DVec3::new(x, 0.0, z0), DVec3::Z);
     if let Some(s) = cached {
-        remember(0, s);
+        remember(0, r.shadow_bin(0, &ray), s);
     }
     let _ = take_counts();
-    let ray = Ray::new(DVec3::new(x, 0.0, z0), DVec3::Z);
     let tmax = r.sources.sources[0].aim(ray.org, ray.dir).expect("aimed");
     let mut t = BvhTracer {
         renderer: r,
@@ -67,7 +67,7 @@ fn sq(i: u32) -> u32 {
 
 #[test]
 fn a_remembered_opaque_blocker_answers_and_is_remembered() {
-    let r = scene(&[("paint", 5.0)], "", false);
+    let r = scene(&[("paint", 5.0)], "", true);
     assert_eq!(shadow_up(&r, 0.0, 0.0, Some(sq(0))), (Color::ZERO, true));
     // Without it the full walk answers the same and remembers the square.
     let (c, hit) = shadow_up(&r, 0.0, 0.0, None);
@@ -91,7 +91,7 @@ fn a_remembered_opaque_blocker_answers_and_is_remembered() {
 
 #[test]
 fn transmitting_blockers_are_never_taken_for_opaque_ones() {
-    let r = scene(&[("clear", 5.0), ("pane", 5.0)], "", false);
+    let r = scene(&[("clear", 5.0), ("pane", 5.0)], "", true);
     for i in 0..2 {
         let x = 2.0 * f64::from(i);
         let (c, hit) = shadow_up(&r, x, 0.0, Some(sq(i)));
@@ -107,7 +107,7 @@ fn transmitting_blockers_are_never_taken_for_opaque_ones() {
 
 #[test]
 fn a_blocker_beyond_the_source_or_behind_the_origin_does_not_block() {
-    let r = scene(&[("paint", 12.0), ("paint", -1.0)], "", false);
+    let r = scene(&[("paint", 12.0), ("paint", -1.0)], "", true);
     for i in 0..2 {
         let (c, hit) = shadow_up(&r, 2.0 * f64::from(i), 0.0, Some(sq(i)));
         assert_eq!((c, hit), (Color::ONE, false), "square {i}");
@@ -133,8 +133,8 @@ fn the_lamp_itself_and_the_surface_left_are_not_blockers() {
     assert_eq!(shadow_up(&r, 4.0, 0.0, Some(0)), (Color::ONE, false));
     // A ray leaving the square itself is not stopped by it.
     forget_blockers();
-    remember(0, sq(0));
     let ray = Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::Z);
+    remember(0, r.shadow_bin(0, &ray), sq(0));
     let mut t = BvhTracer {
         renderer: &r,
         key: RandomKey::pixel(0, 0, 0, 0),
