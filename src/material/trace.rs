@@ -165,6 +165,7 @@ pub fn shadow_transmission(
 /// modifier is clipped, or that has no material, lets it through
 /// unchanged. The walk of [`shadow_transmission`] and the renderer's
 /// shadow cache both decide with this.
+#[inline]
 pub fn shadow_pass_at(
     env: &ShadeEnv,
     ray: &Ray,
