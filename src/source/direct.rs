@@ -14,7 +14,9 @@
 //! blocked it counts neither toward the minimum of tests nor toward the hit
 //! rate. Counting it made every untested panel of the conference room
 //! count as half visible wherever the sun (brightest, tested first) was
-//! behind a wall: 1-2% darker than rpict at `-ab 2`.
+//! behind a wall: 1-2% darker than rpict at `-ab 2`. The renderer's own
+//! shadow cache (render/obstruct.rs) then makes most such tests cost one
+//! primitive intersection, without changing any answer.
 
 use super::{sample::for_each_sample, shape::aim};
 use crate::color::{bright, Color};
