@@ -9,9 +9,8 @@ use radfarm::ambient::{AmbientParams, AmbientRecord};
 use radfarm::image::compare::compare;
 use radfarm::image::Image;
 use radfarm::material::RenderOptions;
-use radfarm::pict::PictParams;
 use radfarm::render::Renderer;
-use radfarm::render::{render_frame, render_frame_threads, seeded_frame, FrameRays, FrameResult};
+use radfarm::render::{seeded_frame, FrameResult};
 use radfarm::view::View;
 
 const CORNELL: &[&str] = &["scenes/cornell/cornell.rad"];
@@ -33,26 +32,8 @@ fn cornell(ab: u32, ad: u32, aa: f64) -> Renderer {
 /// (1: the sequential render).
 fn render(r: &Renderer, size: u32, seed: u32, threads: usize) -> FrameResult {
     let v: View = common::view("scenes/cornell/front.vf");
-    let (width, height) = v.fit_resolution(size, size, 1.0);
-    let rays = FrameRays {
-        renderer: r,
-        view: &v,
-        width,
-        height,
-        jitter: 0.67,
-        frame: seeded_frame(0, seed),
-    };
-    let params = PictParams {
-        width,
-        height,
-        ps: 2,
-        pt: 0.05,
-    };
-    if threads == 1 {
-        render_frame(&rays, &params, |_, _, _| {})
-    } else {
-        render_frame_threads(&rays, &params, threads, &Default::default(), |_| {})
-    }
+    let frame = seeded_frame(0, seed);
+    common::render_on(r, &v, (size, size), 2, 0.67, frame, threads)
 }
 
 fn mean_luminance(img: &Image) -> f64 {

@@ -7,8 +7,7 @@ mod common;
 
 use radfarm::ambient::AmbientParams;
 use radfarm::material::RenderOptions;
-use radfarm::pict::PictParams;
-use radfarm::render::{render_frame, render_frame_threads, FrameRays, FrameResult, Renderer};
+use radfarm::render::{FrameResult, Renderer};
 
 const CONFERENCE: (&str, &str) = (
     "scenes/conference/conference.rad",
@@ -34,27 +33,7 @@ fn load(scene: &str, ab: u32, aa: f64, cache: bool) -> Renderer {
 
 /// A 64 x 64 render (fitted to the view) with `-ps 2 -pj .67`.
 fn render(r: &Renderer, vf: &str, threads: usize) -> FrameResult {
-    let v = common::view(vf);
-    let (width, height) = v.fit_resolution(64, 64, 1.0);
-    let rays = FrameRays {
-        renderer: r,
-        view: &v,
-        width,
-        height,
-        jitter: 0.67,
-        frame: 0,
-    };
-    let params = PictParams {
-        width,
-        height,
-        ps: 2,
-        pt: 0.05,
-    };
-    if threads == 1 {
-        render_frame(&rays, &params, |_, _, _| {})
-    } else {
-        render_frame_threads(&rays, &params, threads, &Default::default(), |_| {})
-    }
+    common::render_on(r, &common::view(vf), (64, 64), 2, 0.67, 0, threads)
 }
 
 /// Renders with the cache off and on (fresh renderers, so the ambient

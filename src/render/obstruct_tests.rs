@@ -48,19 +48,24 @@ fn shadow_up(r: &Renderer, x: f64, z0: f64, cached: Option<u32>) -> (Color, bool
     }
     let _ = take_counts();
     let tmax = r.sources.sources[0].aim(ray.org, ray.dir).expect("aimed");
-    let mut t = BvhTracer {
+    let mut t = tracer(r);
+    let c = t.shadow(&ray, None, tmax, &RayState::primary().shadow(0));
+    (c, take_counts().shadow_cache_hits == 1)
+}
+
+/// The surface id of square `i` (the lamp is surface 0).
+/// A primary-ray tracer over `r`.
+fn tracer(r: &Renderer) -> BvhTracer<'_> {
+    BvhTracer {
         renderer: r,
         key: RandomKey::pixel(0, 0, 0, 0),
         next_child: 0,
         tmax: f64::INFINITY,
         level: 0,
         origin: None,
-    };
-    let c = t.shadow(&ray, None, tmax, &RayState::primary().shadow(0));
-    (c, take_counts().shadow_cache_hits == 1)
+    }
 }
 
-/// The surface id of square `i` (the lamp is surface 0).
 fn sq(i: u32) -> u32 {
     i + 1
 }
@@ -73,14 +78,7 @@ fn a_remembered_opaque_blocker_answers_and_is_remembered() {
     let (c, hit) = shadow_up(&r, 0.0, 0.0, None);
     assert_eq!((c, hit), (Color::ZERO, false));
     let ray = Ray::new(DVec3::new(0.1, 0.0, 0.0), DVec3::Z);
-    let mut t = BvhTracer {
-        renderer: &r,
-        key: RandomKey::pixel(0, 0, 0, 0),
-        next_child: 0,
-        tmax: f64::INFINITY,
-        level: 0,
-        origin: None,
-    };
+    let mut t = tracer(&r);
     let _ = take_counts();
     assert_eq!(
         t.shadow(&ray, None, 10.0, &RayState::primary().shadow(0)),
@@ -135,14 +133,7 @@ fn the_lamp_itself_and_the_surface_left_are_not_blockers() {
     forget_blockers();
     let ray = Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::Z);
     remember(0, r.shadow_bin(0, &ray), sq(0));
-    let mut t = BvhTracer {
-        renderer: &r,
-        key: RandomKey::pixel(0, 0, 0, 0),
-        next_child: 0,
-        tmax: f64::INFINITY,
-        level: 0,
-        origin: None,
-    };
+    let mut t = tracer(&r);
     let c = t.shadow(&ray, Some(sq(0)), 5.0, &RayState::primary().shadow(0));
     assert_eq!(c, Color::ONE);
 }

@@ -4,7 +4,7 @@
 
 use radfarm::material::RenderOptions;
 use radfarm::pict::PictParams;
-use radfarm::render::{render_frame, FrameRays, FrameResult, Renderer};
+use radfarm::render::{render_frame, render_frame_threads, FrameRays, FrameResult, Renderer};
 use radfarm::scene::{load_files, LoadOptions};
 use radfarm::view::View;
 use std::path::{Path, PathBuf};
@@ -29,14 +29,29 @@ pub fn view(vf: &str) -> View {
 /// Renders a view sequentially at `x` by `y` (fitted to the view) with
 /// `-ps ps -pj jitter`.
 pub fn render(r: &Renderer, v: &View, x: u32, y: u32, ps: u32, jitter: f64) -> FrameResult {
-    let (width, height) = v.fit_resolution(x, y, 1.0);
+    render_on(r, v, (x, y), ps, jitter, 0, 1)
+}
+
+/// Renders frame `frame` (its number keys the randomness) of a view at
+/// `size` (x, y; fitted to the view) with `-ps ps -pj jitter -pt .05` on
+/// `threads` threads (1: the sequential render).
+pub fn render_on(
+    r: &Renderer,
+    v: &View,
+    size: (u32, u32),
+    ps: u32,
+    jitter: f64,
+    frame: u32,
+    threads: usize,
+) -> FrameResult {
+    let (width, height) = v.fit_resolution(size.0, size.1, 1.0);
     let rays = FrameRays {
         renderer: r,
         view: v,
         width,
         height,
         jitter,
-        frame: 0,
+        frame,
     };
     let params = PictParams {
         width,
@@ -44,7 +59,11 @@ pub fn render(r: &Renderer, v: &View, x: u32, y: u32, ps: u32, jitter: f64) -> F
         ps,
         pt: 0.05,
     };
-    render_frame(&rays, &params, |_, _, _| {})
+    if threads == 1 {
+        render_frame(&rays, &params, |_, _, _| {})
+    } else {
+        render_frame_threads(&rays, &params, threads, &Default::default(), |_| {})
+    }
 }
 
 /// The directory of Radiance's binaries from `../shared/tools/radiance-peer`
