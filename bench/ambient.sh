@@ -31,7 +31,7 @@ fig() { figure "$@"; }
 cmp() { compare_ref "$@"; }
 rays() { json_get "$1" "rays.$2"; }
 
-echo "(a) references: cornell $REF -x 256 -y 256, conference $REF_CONFERENCE -x $REF_SIZE_CONFERENCE -y $REF_SIZE_CONFERENCE; -ps 1 (radfarm halves on every core)"
+echo "(a) references: cornell $REF -x 256 -y 256, conference $REF_CONFERENCE -x $REF_SIZE_CONFERENCE -y $REF_SIZE_CONFERENCE; -ps 1 (radfarm halves on one thread each, both at once)"
 printf '%-11s %-28s %9s %9s %8s\n' scene comparison mean_rel rel_rmse time_s
 declare -A ref
 for spec in "${scenes[@]}"; do

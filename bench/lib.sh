@@ -145,7 +145,8 @@ rpict_reference() {
 
 # reference SCENE VIEW "OPTS": a converged reference picture, made once and
 # kept in target/bench-cache under a key of the scene's files, the view and
-# the options: radfarm (all cores) as two halves with --seed 1 and 2,
+# the options: radfarm as two halves with --seed 1 and 2, each on one
+# thread, both at once,
 # averaged with pcomb; and rpict at the same options. Beside it: halves.txt
 # (half against half: the reference's own noise), rpict.txt (rpict's
 # picture against it) and times.txt (seconds: half 1, half 2, rpict).
@@ -157,10 +158,19 @@ reference() {
   rpict_reference "$@"
   echo "$scene $view: $opts $common (radfarm --seed 1 and 2, averaged; rpict)" > "$dir/command.txt"
   if [ ! -f "$dir/ref.hdr" ] || [ "${BENCH_FRESH_REF:-0}" = 1 ]; then
+    # Each half on one thread, the two at once: halves rendered on several
+    # threads share the threads' partition of the frame, which shapes where
+    # records are made, so they agreed with each other better than with a
+    # sequential render (rpict's or ours): Cornell's 2-thread halves were
+    # 0.0117 apart and rpict 0.0129 from their mean; 1-thread halves are
+    # 0.0122 apart and rpict 0.0112 from their mean.
     # shellcheck disable=SC2086
-    t1=$(ours "$scene" "$view" "$dir/half1.hdr" $opts --seed 1)
+    ours "$scene" "$view" "$dir/half1.hdr" $opts --seed 1 --threads 1 > "$dir/t1.txt" &
     # shellcheck disable=SC2086
-    t2=$(ours "$scene" "$view" "$dir/half2.hdr" $opts --seed 2)
+    ours "$scene" "$view" "$dir/half2.hdr" $opts --seed 2 --threads 1 > "$dir/t2.txt"
+    wait
+    t1=$(cat "$dir/t1.txt") t2=$(cat "$dir/t2.txt")
+    rm -f "$dir/t1.txt" "$dir/t2.txt"
     tr=$(cat "$dir/rpict-time.txt")
     compare_ref "$dir/half1.hdr" "$dir/half2.hdr" "$dir/halves.txt"
     pcomb -s .5 "$dir/half1.hdr" -s .5 "$dir/half2.hdr" > "$dir/ref.tmp.hdr"
