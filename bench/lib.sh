@@ -166,9 +166,10 @@ reference() {
     # 0.0122 apart and rpict 0.0112 from their mean.
     # shellcheck disable=SC2086
     ours "$scene" "$view" "$dir/half1.hdr" $opts --seed 1 --threads 1 > "$dir/t1.txt" &
+    local first=$!
     # shellcheck disable=SC2086
     ours "$scene" "$view" "$dir/half2.hdr" $opts --seed 2 --threads 1 > "$dir/t2.txt"
-    wait
+    wait "$first" # its status, so that a failed first half stops the bench
     t1=$(cat "$dir/t1.txt") t2=$(cat "$dir/t2.txt")
     rm -f "$dir/t1.txt" "$dir/t2.txt"
     tr=$(cat "$dir/rpict-time.txt")
