@@ -66,7 +66,8 @@ pub struct JobStats {
     pub reassigned: u64,
     /// Clients declared lost.
     pub lost_clients: u64,
-    /// Revokes sent by load balancing.
+    /// Revokes sent: static load balancing, and windows taken over by an
+    /// idle client at the end of a frame.
     pub revokes: u64,
     /// Bars moved by load balancing.
     pub bars_moved: u64,

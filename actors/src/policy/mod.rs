@@ -9,6 +9,7 @@
 pub mod ledger;
 pub mod scanbar;
 pub mod static_split;
+pub mod steal;
 pub mod window;
 
 use std::collections::{BTreeMap, BTreeSet};

@@ -4,8 +4,9 @@
 //! the most estimated work left to hand over half of its remaining bars, when
 //! it has more than one.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 
+use super::steal::Thefts;
 use super::{assign, Command, Ledger, Pool};
 use crate::messages::{ClientId, PieceId};
 
@@ -63,11 +64,8 @@ pub struct StaticPool {
     cost: Vec<f64>,
     pooled: BTreeSet<PieceId>,
     balance: bool,
-    /// victim -> thief, for revokes not yet answered.
-    pending: BTreeMap<ClientId, ClientId>,
-    /// Clients whose last revoke gave nothing back; spared until they finish
-    /// a piece.
-    spared: BTreeSet<ClientId>,
+    /// Load-balancing requests in progress.
+    thefts: Thefts,
     /// Bars moved by load balancing: (victim, thief, bars).
     pub moves: Vec<(ClientId, ClientId, Vec<PieceId>)>,
 }
@@ -97,8 +95,7 @@ impl StaticPool {
             cost: costs.iter().flatten().copied().collect(),
             pooled: BTreeSet::new(),
             balance,
-            pending: BTreeMap::new(),
-            spared: BTreeSet::new(),
+            thefts: Thefts::default(),
             moves: Vec::new(),
         }
     }
@@ -149,7 +146,7 @@ impl Pool for StaticPool {
     fn idle(&mut self, ledger: &mut Ledger, idle: &[ClientId], out: &mut Vec<Command>) {
         let mut thieves = Vec::new();
         for &c in idle {
-            if self.pending.values().any(|&t| t == c) || self.take_group(ledger, c, out) {
+            if self.thefts.waiting(c) || self.take_group(ledger, c, out) {
                 continue;
             }
             thieves.push(c);
@@ -159,9 +156,7 @@ impl Pool for StaticPool {
         }
         let mut victims: Vec<(f64, usize, ClientId)> = ledger
             .holders()
-            .filter(|&(v, held)| {
-                held.len() > 1 && !self.pending.contains_key(&v) && !self.spared.contains(&v)
-            })
+            .filter(|&(v, held)| held.len() > 1 && self.thefts.may_rob(v))
             .map(|(v, held)| (self.left(ledger, v), held.len(), v))
             .collect();
         // Most estimated work left first, then most bars, then lowest id.
@@ -171,16 +166,12 @@ impl Pool for StaticPool {
             held.sort();
             let half = held.len() / 2;
             let tail = held.split_off(held.len() - half);
-            self.pending.insert(victim, thief);
-            out.push(Command::Revoke {
-                client: victim,
-                pieces: tail,
-            });
+            self.thefts.revoke(victim, thief, tail, out);
         }
     }
 
     fn finished(&mut self, _ledger: &Ledger, client: ClientId, _piece: PieceId) {
-        self.spared.remove(&client);
+        self.thefts.finished(client);
     }
 
     fn released(
@@ -190,25 +181,15 @@ impl Pool for StaticPool {
         pieces: Vec<PieceId>,
         out: &mut Vec<Command>,
     ) -> Vec<PieceId> {
-        let Some(thief) = self.pending.remove(&client) else {
-            return pieces;
-        };
-        if pieces.is_empty() {
-            self.spared.insert(client);
-            return pieces;
+        let moved = pieces.clone();
+        let (back, thief) = self.thefts.released(ledger, client, pieces, out);
+        if let Some(thief) = thief {
+            self.moves.push((client, thief, moved));
         }
-        if ledger.outstanding(thief) > 0 {
-            return pieces;
-        }
-        for &id in &pieces {
-            assign(ledger, out, thief, id);
-        }
-        self.moves.push((client, thief, pieces));
-        Vec::new()
+        back
     }
 
     fn lost(&mut self, _ledger: &Ledger, client: ClientId) {
-        self.pending.remove(&client);
-        self.pending.retain(|_, t| *t != client);
+        self.thefts.lost(client);
     }
 }

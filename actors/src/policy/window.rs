@@ -3,7 +3,9 @@
 //! order. `window` renders a sequence frame by frame (a frame's windows are
 //! handed out only when the previous frame is complete); `animation` keeps
 //! the windows of every frame in one pool, so an idle client gets a window of
-//! the current frame, else one of the next.
+//! the current frame, else one of the next. When nothing is left to hand out,
+//! an idle client takes over a window another client has queued but not
+//! started ([`super::steal`]).
 
 use std::collections::VecDeque;
 
@@ -11,7 +13,8 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use super::{Ledger, Pool};
+use super::steal::Thefts;
+use super::{Command, Ledger, Pool};
 use crate::layout::{uniform_windows, Rect};
 use crate::messages::{ClientId, Piece, PieceId, PieceKind};
 
@@ -39,6 +42,8 @@ pub struct WindowPool {
     queue: VecDeque<PieceId>,
     frame_of: Vec<u32>,
     barrier: bool,
+    /// Windows taken back from clients that queued them, at the end.
+    thefts: Thefts,
 }
 
 /// The window pieces of `frames` frames, ids in frame-major order.
@@ -90,6 +95,7 @@ impl WindowPool {
             queue,
             frame_of,
             barrier,
+            thefts: Thefts::default(),
         }
     }
 }
@@ -140,6 +146,48 @@ impl Pool for WindowPool {
                 .unwrap_or(self.queue.len());
             self.queue.insert(at, id);
         }
+    }
+
+    /// Nothing is left to hand out (in this frame, for `window`), yet some
+    /// clients hold a window queued behind the one they render: each idle
+    /// client asks the client holding the most for its last one. Without
+    /// this, a client's prefetched window waits out a slow one while others
+    /// stand idle at the end of the frame.
+    fn idle(&mut self, ledger: &mut Ledger, idle: &[ClientId], out: &mut Vec<Command>) {
+        let mut victims: Vec<(usize, ClientId)> = ledger
+            .holders()
+            .filter(|&(v, held)| held.len() > 1 && self.thefts.may_rob(v))
+            .map(|(v, held)| (held.len(), v))
+            .collect();
+        // Most held first, then lowest id.
+        victims.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+        let thieves: Vec<ClientId> = idle
+            .iter()
+            .copied()
+            .filter(|&c| !self.thefts.waiting(c))
+            .collect();
+        for (thief, (_, victim)) in thieves.into_iter().zip(victims) {
+            let last = *ledger.held(victim).last().expect("a holder holds");
+            self.thefts.revoke(victim, thief, vec![last], out);
+        }
+    }
+
+    fn finished(&mut self, _ledger: &Ledger, client: ClientId, _piece: PieceId) {
+        self.thefts.finished(client);
+    }
+
+    fn released(
+        &mut self,
+        ledger: &mut Ledger,
+        client: ClientId,
+        pieces: Vec<PieceId>,
+        out: &mut Vec<Command>,
+    ) -> Vec<PieceId> {
+        self.thefts.released(ledger, client, pieces, out).0
+    }
+
+    fn lost(&mut self, _ledger: &Ledger, client: ClientId) {
+        self.thefts.lost(client);
     }
 }
 
@@ -215,6 +263,107 @@ mod tests {
                 assert_eq!(assigned(&out), vec![16], "a window of the next frame");
             }
         }
+    }
+
+    fn revoked(out: &[Command]) -> Vec<(ClientId, Vec<u64>)> {
+        out.iter()
+            .filter_map(|c| match c {
+                Command::Revoke { client, pieces } => {
+                    Some((*client, pieces.iter().map(|p| p.0).collect()))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_idle_client_takes_over_a_queued_window_at_the_end() {
+        let (a, b) = (ClientId(0), ClientId(1));
+        let mut p = core(1, WindowOrder::Forward, true);
+        let mut out = Vec::new();
+        p.handle(Event::Joined(a), &mut out);
+        p.handle(Event::Joined(b), &mut out);
+        p.handle(Event::Want { client: a, n: 15 }, &mut out);
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        assert!(
+            revoked(&out).is_empty(),
+            "no revoke while windows are pooled"
+        );
+        let b_first = *p.ledger.held(b).first().unwrap();
+        let a_last = *p.ledger.held(a).last().unwrap();
+        out.clear();
+        p.handle(
+            Event::Finished {
+                client: b,
+                piece: b_first,
+            },
+            &mut out,
+        );
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        assert_eq!(revoked(&out), vec![(a, vec![a_last.0])], "a's last window");
+        out.clear();
+        // Asked again before a answers: nothing more is revoked.
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        assert!(revoked(&out).is_empty());
+        p.handle(
+            Event::Released {
+                client: a,
+                pieces: vec![a_last],
+            },
+            &mut out,
+        );
+        assert_eq!(assigned(&out), vec![a_last.0], "the window goes to b");
+        assert_eq!(p.ledger.owner(a_last), Some(b));
+        assert_eq!(p.ledger.outstanding(a), 14);
+    }
+
+    #[test]
+    fn a_client_that_gave_nothing_back_is_spared_until_it_finishes() {
+        let (a, b) = (ClientId(0), ClientId(1));
+        let mut p = core(1, WindowOrder::Forward, true);
+        let mut out = Vec::new();
+        p.handle(Event::Joined(a), &mut out);
+        p.handle(Event::Joined(b), &mut out);
+        p.handle(Event::Want { client: a, n: 16 }, &mut out);
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        let last = *p.ledger.held(a).last().unwrap();
+        assert_eq!(revoked(&out), vec![(a, vec![last.0])]);
+        out.clear();
+        // a had started it: nothing comes back, and a is left alone.
+        p.handle(
+            Event::Released {
+                client: a,
+                pieces: vec![],
+            },
+            &mut out,
+        );
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        assert!(revoked(&out).is_empty() && assigned(&out).is_empty());
+        // Once a finishes a window it may be asked again.
+        let first = *p.ledger.held(a).first().unwrap();
+        p.handle(
+            Event::Finished {
+                client: a,
+                piece: first,
+            },
+            &mut out,
+        );
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        assert_eq!(revoked(&out), vec![(a, vec![last.0])]);
+        // A window released after its thief got other work goes back to the
+        // pool, not to the thief.
+        out.clear();
+        p.handle(Event::Lost(b), &mut out);
+        p.handle(
+            Event::Released {
+                client: a,
+                pieces: vec![last],
+            },
+            &mut out,
+        );
+        assert!(assigned(&out).is_empty());
+        p.handle(Event::Want { client: a, n: 1 }, &mut out);
+        assert_eq!(assigned(&out), vec![last.0], "back in the pool");
     }
 
     #[test]
