@@ -141,15 +141,27 @@ rpict_reference() {
     rm -f "$dir/rpict.tmp.hdr.oct"
     mv "$dir/rpict.tmp.hdr" "$dir/rpict.hdr"
   fi
+  # A second rpict picture, its jitter moved from rpict's default .67 to
+  # .66: rpict has no seed, and this moves every primary ray and so every
+  # sample after it. The two together are rpict's reference made as ours
+  # is (two independent pictures, averaged).
+  if [ ! -f "$dir/rpict2.hdr" ]; then
+    # shellcheck disable=SC2086
+    theirs "$1" "$2" "$dir/rpict2.tmp.hdr" $3 -pj .66 > /dev/null
+    rm -f "$dir/rpict2.tmp.hdr.oct"
+    mv "$dir/rpict2.tmp.hdr" "$dir/rpict2.hdr"
+  fi
 }
 
 # reference SCENE VIEW "OPTS": a converged reference picture, made once and
 # kept in target/bench-cache under a key of the scene's files, the view and
 # the options: radfarm as two halves with --seed 1 and 2, each on one
 # thread, both at once,
-# averaged with pcomb; and rpict at the same options. Beside it: halves.txt
-# (half against half: the reference's own noise), rpict.txt (rpict's
-# picture against it) and times.txt (seconds: half 1, half 2, rpict).
+# averaged with pcomb; and rpict at the same options, twice (-pj .67 and
+# .66). Beside it: halves.txt (half against half: the reference's own
+# noise), rpict.txt (rpict's picture against it), rpicts.txt (rpict's two
+# pictures against each other), rpict-mean.txt (the mean of rpict's two
+# against it) and times.txt (seconds: half 1, half 2, rpict).
 # Prints the reference's path. BENCH_FRESH_REF=1 makes radfarm's halves
 # again (rpict's picture is kept: it depends only on the key).
 reference() {
@@ -178,6 +190,13 @@ reference() {
     compare_ref "$dir/rpict.hdr" "$dir/ref.tmp.hdr" "$dir/rpict.txt"
     echo "$t1 $t2 $tr" > "$dir/times.txt"
     mv "$dir/ref.tmp.hdr" "$dir/ref.hdr"
+  fi
+  # rpict's two pictures against each other (its own noise), and their
+  # mean (rpict's reference) against ours: reference against reference.
+  if [ ! -f "$dir/rpict-mean.txt" ] || [ "$dir/ref.hdr" -nt "$dir/rpict-mean.txt" ]; then
+    compare_ref "$dir/rpict2.hdr" "$dir/rpict.hdr" "$dir/rpicts.txt"
+    pcomb -s .5 "$dir/rpict.hdr" -s .5 "$dir/rpict2.hdr" > "$dir/rpict-mean.hdr"
+    compare_ref "$dir/rpict-mean.hdr" "$dir/ref.hdr" "$dir/rpict-mean.txt"
   fi
   echo "$dir/ref.hdr"
 }

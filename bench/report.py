@@ -29,7 +29,8 @@ PARTITION_NAMES = {"uniform": "Uniform", "5r": "Estim.5a (5 rays, counting rays)
                    "20r": "Estim.20a (20 rays, counting rays)",
                    "20i": "Estim.20b (20 rays, counting intersections)", "optimum": "Optimum"}
 TEXT_COLUMNS = {"scene", "comparison", "mode", "program", "setting", "share", "partition",
-                "balance", "source", "method", "figure", "target", "paper", "note", "identical"}
+                "balance", "source", "method", "figure", "target", "paper", "note", "identical",
+                "order"}
 SECTIONS = ["Headline figures", "References", "Error against time", "Table 2", "Tables 3 and 4",
             "Table 5", "Table 6", "Animation", "Simulator output"]
 
@@ -106,6 +107,16 @@ def headline(out, m):
                      rp, f"within the noise ({halves:.4f})", "-",
                      "one rpict picture against the mean of two halves (the same estimate "
                      f"would give {0.87 * halves:.4f})"))
+        rpr = [num(r["mean_rel"]) for r in refs
+               if r["scene"] == s and r["comparison"].startswith("rpict's reference")]
+        rpp = [num(r["mean_rel"]) for r in refs
+               if r["scene"] == s and r["comparison"].startswith("rpict -pj")]
+        if rpr and rpp:
+            rows.append((f"{s}: rpict's reference (its two pictures, averaged) against ours",
+                         rpr[0], f"within the noise ({halves:.4f})", "-",
+                         f"reference against reference, both made alike; rpict's two pictures are "
+                         f"{rpp[0]:.4f} apart (ours {halves:.4f}); the same estimate would give "
+                         f"{halves / 2 ** 0.5:.4f}"))
         if rph:
             rows.append((f"{s}: rpict's picture against each half, mean",
                          sum(rph) / len(rph), f"half against half ({halves:.4f})", "-",
@@ -119,21 +130,31 @@ def headline(out, m):
             rows.append((f"conference: radfarm {r['threads']} threads against 1 ({r['setting']})",
                          num(r["speedup"]), ">= 1.8", "-", note))
     t2 = read(out, "table2.csv")
-    red = []
-    for n in sorted({int(r["windows"]) for r in t2}):
-        off, on = ([num(r["rays"]) for r in t2 if int(r["windows"]) == n and r["share"] == s][0]
-                   for s in ("off", "on"))
-        red.append(1 - on / off)
-    rows.append(("Table 2: fewer rays with sharing, 4 clients (least over window counts)",
-                 100 * min(red), ">= 40%", "33-45% (Table 2; the text says 55-65%)",
-                 "per window count: " + ", ".join(f"{100 * x:.1f}%" for x in red)))
-    sim = simulated(out)
-    for p, target, paper in ((8, ">= 7.7", "7.62 scanbar, 7.87 windows (scene 1)"), (64, ">= 56", "-")):
-        # Window rows without `*` charge only the pixels' cost (upper bounds).
-        name, v = max(((k, s) for (k, c), s in sim.items() if c == p and "optimum" not in k
-                       and not (k.startswith("window-") and not k.endswith("*"))),
-                      key=lambda x: x[1])
-        rows.append((f"best strategy on {p} clients (simulated)", v, target, paper, name))
+    red = {}
+    for key in dict.fromkeys((r["windows"], r.get("order", "backward")) for r in t2):
+        off, on = ([num(r["rays"]) for r in t2 if (r["windows"], r.get("order", "backward")) == key
+                    and r["share"] == s][0] for s in ("off", "on"))
+        red[key] = 1 - on / off
+    per = ", ".join(f"{n} {o} {100 * x:.1f}%" for (n, o), x in red.items())
+    for word, pick in (("least", min), ("most", max)):
+        key = pick(red, key=red.get)
+        rows.append((f"Table 2: fewer rays with sharing, 4 clients ({word} over window counts "
+                     f"and orders: {key[0]} {key[1]})", 100 * red[key], ">= 40%",
+                     "33-45% (Table 2; the text says 55-65%)", "per window count: " + per))
+    maps = [("simulate.txt", f"{m['farm_size']}-wide map at this machine's cost")]
+    maps += [(f"simulate-1024-{c}.txt", f"1024x705 map at {w}") for c, w in
+             (("own", "this machine's cost"), ("paper", "the paper's 3290 s"))
+             if os.path.exists(os.path.join(out, f"simulate-1024-{c}.txt"))]
+    for file, where in maps:
+        sim = simulated(out, file)
+        for p, target, paper in ((8, ">= 7.7", "7.62 scanbar, 7.87 windows (scene 1)"),
+                                 (64, ">= 56", "-")):
+            # Window rows without `*` charge only the pixels' cost (upper bounds).
+            name, v = max(((k, s) for (k, c), s in sim.items() if c == p and "optimum" not in k
+                           and not (k.startswith("window-") and not k.endswith("*"))),
+                          key=lambda x: x[1])
+            rows.append((f"best strategy on {p} clients (simulated, {where})", v, target, paper,
+                         name))
     t4 = {(r["clients"], r["source"]): r for r in read(out, "table4.csv")}
     rows.append(("static 5b + load balancing, 2 clients (measured)", num(t4[("2", "measured")]["speedup"]),
                  "-", "2.12 (Table 4, scene 2)", "2 local clients of 1 thread against 1 thread"))
@@ -153,13 +174,14 @@ def headline(out, m):
     return rows
 
 
-def simulated(out):
-    """{(strategy, clients): speedup} from simulate.txt."""
+def simulated(out, name="simulate.txt"):
+    """{(strategy, clients): speedup} from a `render simulate` output."""
     sim = {}
-    with open(os.path.join(out, "simulate.txt")) as f:
-        for line in f.readlines()[1:]:
+    with open(os.path.join(out, name)) as f:
+        for line in f:
             parts = line.split()
-            sim[(parts[0], int(parts[1]))] = float(parts[2])
+            if len(parts) >= 3 and parts[1].isdigit():
+                sim[(parts[0], int(parts[1]))] = float(parts[2])
     return sim
 
 
@@ -213,8 +235,10 @@ def write(out, md):
     doc.append(f"\n## Table 2\n\nWindow strategy, 4 local clients of one thread, conference room, "
                f"`{m['farm_opts']}`, {m['farm_size']}x{m['farm_size']}; measured. Paper: scene 1 "
                "(Mmack), rays in millions and hours.\n\n")
-    doc.append(table(["windows", "sharing", "rays", "time (s)", "paper rays (M)", "paper time (h)"],
-                     [(r["windows"], r["share"], num(r["rays"]), num(r["time_s"]),
+    doc.append(table(["windows", "order", "sharing", "rays", "time (s)", "paper rays (M)",
+                      "paper time (h)"],
+                     [(r["windows"], r.get("order", "backward"), r["share"], num(r["rays"]),
+                       num(r["time_s"]),
                        PAPER_T2[int(r["windows"])][0 if r["share"] == "off" else 2],
                        PAPER_T2[int(r["windows"])][1 if r["share"] == "off" else 3]) for r in t2]))
 
@@ -279,6 +303,14 @@ def write(out, md):
     with open(os.path.join(out, "simulate.txt")) as f:
         doc.append("\n## Simulator output\n\n`render simulate` on the cost map (every strategy; "
                    "`+lb` is load balancing):\n\n```\n" + f.read() + "```\n")
+    for c, what in (("own", "at this machine's cost"),
+                    ("paper", "scaled to the paper's sequential time (0.914 h = 3290 s)")):
+        path = os.path.join(out, f"simulate-1024-{c}.txt")
+        if os.path.exists(path):
+            with open(path) as f:
+                doc.append(f"\n`render simulate` on the 1024x705 `-ab 1` map, {what}, windows "
+                           "charged what one-client window renders measured, the server 6 us a "
+                           "message:\n\n```\n" + f.read() + "```\n")
     with open(md, "w") as f:
         f.write("".join(doc))
 

@@ -39,7 +39,11 @@ case $mode in
     ;;
   full)
     SCENES=(cornell:front conference:overview)
-    SIZE=$(scale 128)
+    # The sweep renders 256x256 and is compared after box reduction to
+    # 128x128, as issue 4 asks: a 128x128 picture compared at 128 averages
+    # nothing, so one seed's noise decided settings that the reduced
+    # comparison (bench/ambient-cpu.sh) shows apart.
+    SIZE=$(scale 256)
     # The references: at twice the size, so that box reduction to 128x128
     # averages 4 pixels each; without super-samples (-as 0): they refine
     # the divisions whose first samples stood out, which biases the
@@ -65,7 +69,9 @@ case $mode in
     exit 2
     ;;
 esac
-T2_WINDOWS=(64 1024 4096)
+# Table 2's window counts and orders: backward is the default; random
+# order puts the windows rendered at the same time apart.
+T2_WINDOWS=(64:backward 1024:backward 4096:backward 4096:random)
 WINDOWS=(4 16 64 256 1024)
 SIM_CLIENTS=2,4,8,16,64
 ANIM_WINDOWS=25

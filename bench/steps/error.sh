@@ -14,6 +14,10 @@ for spec in "${SCENES[@]}"; do
     "$(figure "$rd/halves.txt" rel_rmse)" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a + b }')"
   row references.csv "$scene" "rpict vs the reference" "$(figure "$rd/rpict.txt" mean_rel_error)" \
     "$(figure "$rd/rpict.txt" rel_rmse)" "$tr"
+  row references.csv "$scene" "rpict -pj .67 vs rpict -pj .66" "$(figure "$rd/rpicts.txt" mean_rel_error)" \
+    "$(figure "$rd/rpicts.txt" rel_rmse)" "$tr"
+  row references.csv "$scene" "rpict's reference (mean of both) vs the reference" \
+    "$(figure "$rd/rpict-mean.txt" mean_rel_error)" "$(figure "$rd/rpict-mean.txt" rel_rmse)" "$tr"
   # rpict's picture against each half, to set beside half against half:
   # were rpict's picture a third sample of the same estimate, each would
   # equal the halves' figure.

@@ -11,14 +11,15 @@ fw=$work/farm
 mkdir -p "$fw"
 sz=(-x "$FARM_SIZE" -y "$FARM_SIZE")
 
-# Table 2: rays and time, 4 clients, windows, sharing off and on.
-header table2.csv "windows,share,rays,time_s"
-for n in "${T2_WINDOWS[@]}"; do
+# Table 2: rays and time, 4 clients, windows (N:ORDER), sharing off and on.
+header table2.csv "windows,order,share,rays,time_s"
+for spec in "${T2_WINDOWS[@]}"; do
+  n=${spec%%:*} order=${spec#*:}
   for share in off on; do
     # shellcheck disable=SC2086
-    t=$(ours $scene $view "$fw/t2-$n-$share.hdr" $FARM_OPTS "${sz[@]}" --strategy window \
-      --windows "$n" --clients 4 --client-threads 1 --ambient-share $share)
-    row table2.csv "$n" "$share" "$(json_get "$fw/t2-$n-$share.json" rays.total)" "$t"
+    t=$(ours $scene $view "$fw/t2-$n-$order-$share.hdr" $FARM_OPTS "${sz[@]}" --strategy window \
+      --windows "$n" --order "$order" --clients 4 --client-threads 1 --ambient-share $share)
+    row table2.csv "$n" "$order" "$share" "$(json_get "$fw/t2-$n-$order-$share.json" rays.total)" "$t"
   done
 done
 
@@ -39,6 +40,29 @@ done
   --windows "$(IFS=,; echo "${WINDOWS[*]}")" --order backward,forward \
   --window-costs "$(IFS=,; echo "${wcosts[*]}")" > "$out/simulate.txt"
 map_rays=$(json_get "$fw/costmap.json" rays.total)
+
+# Full mode: the 64-client question on a picture of the paper's width
+# (1024x705), -ab 1 at the defaults, with the window renders' measured
+# costs and the server's 6 us a message, at this machine's cost and scaled
+# to the paper's sequential time (0.914 h = 3290 s), where the network and
+# the server weigh what they weighed for the paper: simulate-1024-own.txt
+# and simulate-1024-paper.txt.
+if [ "$mode" = full ]; then
+  big=(-ab 1 -x 1024 -y 1024)
+  ours $scene $view "$fw/big-seq.hdr" "${big[@]}" --threads 1 --cost-map "$fw/big-cost.json" > /dev/null
+  bw=()
+  for n in 1024 4096 8192 16384; do
+    ours $scene $view "$fw/big-w$n.hdr" "${big[@]}" --strategy window --windows "$n" --order forward \
+      --clients 1 --client-threads 1 --cost-map "$fw/big-w$n.json" > /dev/null
+    bw+=("$fw/big-w$n.json")
+  done
+  for cost in own paper; do
+    scale=(); [ $cost = paper ] && scale=(--sequential-seconds 3290)
+    "$render" simulate "$fw/big-cost.json" --clients 8,64 --windows 1024,4096,8192,16384 \
+      --order forward,backward,random --server-secs 6e-6 --window-costs "$(IFS=,; echo "${bw[*]}")" \
+      "${scale[@]}" > "$out/simulate-1024-$cost.txt"
+  done
+fi
 # sim NAME CLIENTS: the simulated speedup of strategy NAME.
 sim() { awk -v n="$1" -v p="$2" '$1 == n && $2 == p { print $3 }' "$out/simulate.txt"; }
 
