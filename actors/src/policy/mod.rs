@@ -16,6 +16,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::messages::{ClientId, Piece, PieceId};
 pub use ledger::{Ledger, PieceState};
+pub use steal::Thefts;
 
 /// Something that happened, as the policy sees it.
 #[derive(Clone, Debug, PartialEq)]
@@ -82,21 +83,19 @@ pub trait Pool {
     /// A client joined (the static strategy hands out a partition here).
     fn joined(&mut self, _ledger: &mut Ledger, _client: ClientId, _out: &mut Vec<Command>) {}
     /// These clients want work, hold nothing, and nothing is pooled for
-    /// them (in client order).
-    fn idle(&mut self, _ledger: &mut Ledger, _idle: &[ClientId], _out: &mut Vec<Command>) {}
-    /// A piece was accepted.
-    fn finished(&mut self, _ledger: &Ledger, _client: ClientId, _piece: PieceId) {}
-    /// A client released revoked pieces (already unassigned in the ledger).
-    /// Returns those the pool does not place itself, to be requeued.
-    fn released(
+    /// them (in client order). A pool may assign, or ask busy clients for
+    /// pieces they have not started through `thefts` (the static strategy's
+    /// load balancing, the window pool's end of frame).
+    fn idle(
         &mut self,
         _ledger: &mut Ledger,
-        _client: ClientId,
-        pieces: Vec<PieceId>,
+        _thefts: &mut Thefts,
+        _idle: &[ClientId],
         _out: &mut Vec<Command>,
-    ) -> Vec<PieceId> {
-        pieces
+    ) {
     }
+    /// A piece was accepted.
+    fn finished(&mut self, _ledger: &Ledger, _client: ClientId, _piece: PieceId) {}
     /// A client was lost (its pieces are already back in the ledger's pool).
     fn lost(&mut self, _ledger: &Ledger, _client: ClientId) {}
 }
@@ -113,6 +112,7 @@ pub struct Core<P> {
     pub pool: P,
     demand: BTreeMap<ClientId, u32>,
     live: BTreeSet<ClientId>,
+    thefts: Thefts,
     aborted: bool,
 }
 
@@ -124,6 +124,7 @@ impl<P: Pool> Core<P> {
             pool,
             demand: BTreeMap::new(),
             live: BTreeSet::new(),
+            thefts: Thefts::default(),
             aborted: false,
         }
     }
@@ -148,6 +149,7 @@ impl<P: Pool> Core<P> {
             }
             Event::Finished { client, piece } => {
                 if self.ledger.finish(piece, client) {
+                    self.thefts.finished(client);
                     self.pool.finished(&self.ledger, client, piece);
                     self.serve_all(out);
                 }
@@ -171,7 +173,7 @@ impl<P: Pool> Core<P> {
                     .into_iter()
                     .filter(|&p| self.ledger.unassign(p, client, false).is_some())
                     .collect();
-                let back = self.pool.released(&mut self.ledger, client, ids, out);
+                let back = self.thefts.released(&mut self.ledger, client, ids, out);
                 self.pool.requeue(&self.ledger, &back);
                 self.serve_all(out);
             }
@@ -180,6 +182,7 @@ impl<P: Pool> Core<P> {
                     self.demand.remove(&c);
                     let ids = self.ledger.lose(c);
                     self.pool.requeue(&self.ledger, &ids);
+                    self.thefts.lost(c);
                     self.pool.lost(&self.ledger, c);
                     self.serve_all(out);
                 }
@@ -224,7 +227,8 @@ impl<P: Pool> Core<P> {
         if idle.is_empty() {
             return;
         }
-        self.pool.idle(&mut self.ledger, &idle, out);
+        self.pool
+            .idle(&mut self.ledger, &mut self.thefts, &idle, out);
         for c in idle {
             if self.ledger.outstanding(c) > 0 {
                 self.demand.insert(c, 0);

@@ -6,8 +6,7 @@
 
 use std::collections::BTreeSet;
 
-use super::steal::Thefts;
-use super::{assign, Command, Ledger, Pool};
+use super::{assign, Command, Ledger, Pool, Thefts};
 use crate::messages::{ClientId, PieceId};
 
 /// Cuts `costs` into `p` contiguous groups of about equal sum: first at the
@@ -64,10 +63,6 @@ pub struct StaticPool {
     cost: Vec<f64>,
     pooled: BTreeSet<PieceId>,
     balance: bool,
-    /// Load-balancing requests in progress.
-    thefts: Thefts,
-    /// Bars moved by load balancing: (victim, thief, bars).
-    pub moves: Vec<(ClientId, ClientId, Vec<PieceId>)>,
 }
 
 impl StaticPool {
@@ -95,8 +90,6 @@ impl StaticPool {
             cost: costs.iter().flatten().copied().collect(),
             pooled: BTreeSet::new(),
             balance,
-            thefts: Thefts::default(),
-            moves: Vec::new(),
         }
     }
 
@@ -143,10 +136,16 @@ impl Pool for StaticPool {
         self.take_group(ledger, client, out);
     }
 
-    fn idle(&mut self, ledger: &mut Ledger, idle: &[ClientId], out: &mut Vec<Command>) {
+    fn idle(
+        &mut self,
+        ledger: &mut Ledger,
+        thefts: &mut Thefts,
+        idle: &[ClientId],
+        out: &mut Vec<Command>,
+    ) {
         let mut thieves = Vec::new();
         for &c in idle {
-            if self.thefts.waiting(c) || self.take_group(ledger, c, out) {
+            if thefts.waiting(c) || self.take_group(ledger, c, out) {
                 continue;
             }
             thieves.push(c);
@@ -156,7 +155,7 @@ impl Pool for StaticPool {
         }
         let mut victims: Vec<(f64, usize, ClientId)> = ledger
             .holders()
-            .filter(|&(v, held)| held.len() > 1 && self.thefts.may_rob(v))
+            .filter(|&(v, held)| held.len() > 1 && thefts.may_rob(v))
             .map(|(v, held)| (self.left(ledger, v), held.len(), v))
             .collect();
         // Most estimated work left first, then most bars, then lowest id.
@@ -166,30 +165,7 @@ impl Pool for StaticPool {
             held.sort();
             let half = held.len() / 2;
             let tail = held.split_off(held.len() - half);
-            self.thefts.revoke(victim, thief, tail, out);
+            thefts.revoke(victim, thief, tail, out);
         }
-    }
-
-    fn finished(&mut self, _ledger: &Ledger, client: ClientId, _piece: PieceId) {
-        self.thefts.finished(client);
-    }
-
-    fn released(
-        &mut self,
-        ledger: &mut Ledger,
-        client: ClientId,
-        pieces: Vec<PieceId>,
-        out: &mut Vec<Command>,
-    ) -> Vec<PieceId> {
-        let moved = pieces.clone();
-        let (back, thief) = self.thefts.released(ledger, client, pieces, out);
-        if let Some(thief) = thief {
-            self.moves.push((client, thief, moved));
-        }
-        back
-    }
-
-    fn lost(&mut self, _ledger: &Ledger, client: ClientId) {
-        self.thefts.lost(client);
     }
 }

@@ -1,9 +1,10 @@
 //! Taking back work that waits: an idle client makes the server ask a busy
 //! client to give up pieces it has not started (`Revoke`, answered by
-//! `Released`), and the pieces go to the idle client. The bookkeeping that
-//! the `static` strategy's load balancing (paper, section 5) and the window
-//! pool's end of frame share: which revokes are unanswered, and which
-//! clients gave nothing back last time.
+//! `Released`), and the pieces go to the idle client. The driver ([`super::Core`])
+//! keeps this book for every strategy: which revokes are unanswered, and
+//! which clients gave nothing back last time. The pools only choose whom to
+//! ask: the `static` strategy's load balancing (paper, section 5) and the
+//! window pool's end of frame.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -49,29 +50,29 @@ impl Thefts {
 
     /// `victim` gave back `pieces` (already unassigned in the ledger). They
     /// go to the thief that asked, if it still holds nothing; otherwise, or
-    /// when nobody asked, they are returned for the pool to requeue. Gives
-    /// the thief that took them. A victim that gave nothing is spared.
+    /// when nobody asked, they are returned for the pool to requeue. A
+    /// victim that gave nothing is spared.
     pub fn released(
         &mut self,
         ledger: &mut Ledger,
         victim: ClientId,
         pieces: Vec<PieceId>,
         out: &mut Vec<Command>,
-    ) -> (Vec<PieceId>, Option<ClientId>) {
+    ) -> Vec<PieceId> {
         let Some(thief) = self.pending.remove(&victim) else {
-            return (pieces, None);
+            return pieces;
         };
         if pieces.is_empty() {
             self.spared.insert(victim);
-            return (pieces, None);
+            return pieces;
         }
         if ledger.outstanding(thief) > 0 {
-            return (pieces, None);
+            return pieces;
         }
         for &id in &pieces {
             assign(ledger, out, thief, id);
         }
-        (Vec::new(), Some(thief))
+        Vec::new()
     }
 
     /// `client` finished a piece: it may be asked again.

@@ -13,8 +13,7 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use super::steal::Thefts;
-use super::{Command, Ledger, Pool};
+use super::{Command, Ledger, Pool, Thefts};
 use crate::layout::{uniform_windows, Rect};
 use crate::messages::{ClientId, Piece, PieceId, PieceKind};
 
@@ -42,8 +41,6 @@ pub struct WindowPool {
     queue: VecDeque<PieceId>,
     frame_of: Vec<u32>,
     barrier: bool,
-    /// Windows taken back from clients that queued them, at the end.
-    thefts: Thefts,
 }
 
 /// The window pieces of `frames` frames, ids in frame-major order.
@@ -95,7 +92,6 @@ impl WindowPool {
             queue,
             frame_of,
             barrier,
-            thefts: Thefts::default(),
         }
     }
 }
@@ -153,10 +149,16 @@ impl Pool for WindowPool {
     /// client asks the client holding the most for its last one. Without
     /// this, a client's prefetched window waits out a slow one while others
     /// stand idle at the end of the frame.
-    fn idle(&mut self, ledger: &mut Ledger, idle: &[ClientId], out: &mut Vec<Command>) {
+    fn idle(
+        &mut self,
+        ledger: &mut Ledger,
+        thefts: &mut Thefts,
+        idle: &[ClientId],
+        out: &mut Vec<Command>,
+    ) {
         let mut victims: Vec<(usize, ClientId)> = ledger
             .holders()
-            .filter(|&(v, held)| held.len() > 1 && self.thefts.may_rob(v))
+            .filter(|&(v, held)| held.len() > 1 && thefts.may_rob(v))
             .map(|(v, held)| (held.len(), v))
             .collect();
         // Most held first, then lowest id.
@@ -164,30 +166,12 @@ impl Pool for WindowPool {
         let thieves: Vec<ClientId> = idle
             .iter()
             .copied()
-            .filter(|&c| !self.thefts.waiting(c))
+            .filter(|&c| !thefts.waiting(c))
             .collect();
         for (thief, (_, victim)) in thieves.into_iter().zip(victims) {
             let last = *ledger.held(victim).last().expect("a holder holds");
-            self.thefts.revoke(victim, thief, vec![last], out);
+            thefts.revoke(victim, thief, vec![last], out);
         }
-    }
-
-    fn finished(&mut self, _ledger: &Ledger, client: ClientId, _piece: PieceId) {
-        self.thefts.finished(client);
-    }
-
-    fn released(
-        &mut self,
-        ledger: &mut Ledger,
-        client: ClientId,
-        pieces: Vec<PieceId>,
-        out: &mut Vec<Command>,
-    ) -> Vec<PieceId> {
-        self.thefts.released(ledger, client, pieces, out).0
-    }
-
-    fn lost(&mut self, _ledger: &Ledger, client: ClientId) {
-        self.thefts.lost(client);
     }
 }
 
@@ -276,15 +260,21 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn an_idle_client_takes_over_a_queued_window_at_the_end() {
+    /// One frame of 16 windows, forward; client a asks for `n`, then b for 1.
+    fn a_then_b(n: u32) -> (Core<WindowPool>, ClientId, ClientId, Vec<Command>) {
         let (a, b) = (ClientId(0), ClientId(1));
         let mut p = core(1, WindowOrder::Forward, true);
         let mut out = Vec::new();
         p.handle(Event::Joined(a), &mut out);
         p.handle(Event::Joined(b), &mut out);
-        p.handle(Event::Want { client: a, n: 15 }, &mut out);
+        p.handle(Event::Want { client: a, n }, &mut out);
         p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        (p, a, b, out)
+    }
+
+    #[test]
+    fn an_idle_client_takes_over_a_queued_window_at_the_end() {
+        let (mut p, a, b, mut out) = a_then_b(15);
         assert!(
             revoked(&out).is_empty(),
             "no revoke while windows are pooled"
@@ -319,13 +309,7 @@ mod tests {
 
     #[test]
     fn a_client_that_gave_nothing_back_is_spared_until_it_finishes() {
-        let (a, b) = (ClientId(0), ClientId(1));
-        let mut p = core(1, WindowOrder::Forward, true);
-        let mut out = Vec::new();
-        p.handle(Event::Joined(a), &mut out);
-        p.handle(Event::Joined(b), &mut out);
-        p.handle(Event::Want { client: a, n: 16 }, &mut out);
-        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        let (mut p, a, b, mut out) = a_then_b(16);
         let last = *p.ledger.held(a).last().unwrap();
         assert_eq!(revoked(&out), vec![(a, vec![last.0])]);
         out.clear();
