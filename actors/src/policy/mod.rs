@@ -84,15 +84,18 @@ pub trait Pool {
     fn joined(&mut self, _ledger: &mut Ledger, _client: ClientId, _out: &mut Vec<Command>) {}
     /// These clients want work, hold nothing, and nothing is pooled for
     /// them (in client order). A pool may assign, or ask busy clients for
-    /// pieces they have not started through `thefts` (the static strategy's
-    /// load balancing, the window pool's end of frame).
+    /// pieces they have not started through `thefts`. By default they take
+    /// over pieces others have queued behind the one they render (the end
+    /// of a frame, [`Thefts::ask_for_queued`]); the static strategy
+    /// balances its own way.
     fn idle(
         &mut self,
-        _ledger: &mut Ledger,
-        _thefts: &mut Thefts,
-        _idle: &[ClientId],
-        _out: &mut Vec<Command>,
+        ledger: &mut Ledger,
+        thefts: &mut Thefts,
+        idle: &[ClientId],
+        out: &mut Vec<Command>,
     ) {
+        thefts.ask_for_queued(ledger, idle, out);
     }
     /// A piece was accepted.
     fn finished(&mut self, _ledger: &Ledger, _client: ClientId, _piece: PieceId) {}

@@ -3,7 +3,8 @@
 //! the one it had last, when that is free, so their shared base line stays on
 //! the client; otherwise it gets the middle of the longest free run (or the
 //! start of a run nobody works above), and the relay routes the line from
-//! the owner of the bar above to it.
+//! the owner of the bar above to it. When no bar is left, an idle client
+//! takes over a bar another client has queued but not started.
 
 use std::collections::BTreeMap;
 
@@ -189,6 +190,45 @@ mod tests {
         out.clear();
         p.handle(Event::Want { client: b, n: 2 }, &mut out);
         assert_eq!(bars_of(&out), vec![1, 2]);
+    }
+
+    #[test]
+    fn an_idle_client_takes_over_a_queued_bar_at_the_end() {
+        let mut p = core(8);
+        let mut out = Vec::new();
+        let (a, b) = (ClientId(0), ClientId(1));
+        p.handle(Event::Joined(a), &mut out);
+        p.handle(Event::Joined(b), &mut out);
+        p.handle(Event::Want { client: a, n: 7 }, &mut out);
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        let mine = *p.ledger.held(b).first().unwrap();
+        p.handle(
+            Event::Finished {
+                client: b,
+                piece: mine,
+            },
+            &mut out,
+        );
+        out.clear();
+        p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        let last = *p.ledger.held(a).last().unwrap();
+        assert_eq!(
+            out,
+            vec![Command::Revoke {
+                client: a,
+                pieces: vec![last]
+            }]
+        );
+        out.clear();
+        p.handle(
+            Event::Released {
+                client: a,
+                pieces: vec![last],
+            },
+            &mut out,
+        );
+        assert_eq!(bars_of(&out), vec![last.0]);
+        assert_eq!(p.ledger.owner(last), Some(b));
     }
 
     #[test]

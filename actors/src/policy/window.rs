@@ -13,7 +13,7 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use super::{Command, Ledger, Pool, Thefts};
+use super::{Ledger, Pool};
 use crate::layout::{uniform_windows, Rect};
 use crate::messages::{ClientId, Piece, PieceId, PieceKind};
 
@@ -141,36 +141,6 @@ impl Pool for WindowPool {
                 .position(|q| self.frame_of[q.0 as usize] >= f)
                 .unwrap_or(self.queue.len());
             self.queue.insert(at, id);
-        }
-    }
-
-    /// Nothing is left to hand out (in this frame, for `window`), yet some
-    /// clients hold a window queued behind the one they render: each idle
-    /// client asks the client holding the most for its last one. Without
-    /// this, a client's prefetched window waits out a slow one while others
-    /// stand idle at the end of the frame.
-    fn idle(
-        &mut self,
-        ledger: &mut Ledger,
-        thefts: &mut Thefts,
-        idle: &[ClientId],
-        out: &mut Vec<Command>,
-    ) {
-        let mut victims: Vec<(usize, ClientId)> = ledger
-            .holders()
-            .filter(|&(v, held)| held.len() > 1 && thefts.may_rob(v))
-            .map(|(v, held)| (held.len(), v))
-            .collect();
-        // Most held first, then lowest id.
-        victims.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-        let thieves: Vec<ClientId> = idle
-            .iter()
-            .copied()
-            .filter(|&c| !thefts.waiting(c))
-            .collect();
-        for (thief, (_, victim)) in thieves.into_iter().zip(victims) {
-            let last = *ledger.held(victim).last().expect("a holder holds");
-            thefts.revoke(victim, thief, vec![last], out);
         }
     }
 }
@@ -308,7 +278,7 @@ mod tests {
     }
 
     #[test]
-    fn a_client_that_gave_nothing_back_is_spared_until_it_finishes() {
+    fn a_window_kept_is_not_asked_for_again() {
         let (mut p, a, b, mut out) = a_then_b(16);
         let last = *p.ledger.held(a).last().unwrap();
         assert_eq!(revoked(&out), vec![(a, vec![last.0])]);
@@ -323,7 +293,7 @@ mod tests {
         );
         p.handle(Event::Want { client: b, n: 1 }, &mut out);
         assert!(revoked(&out).is_empty() && assigned(&out).is_empty());
-        // Once a finishes a window it may be asked again.
+        // Nor is that window asked for once a has finished another.
         let first = *p.ledger.held(a).first().unwrap();
         p.handle(
             Event::Finished {
@@ -333,9 +303,14 @@ mod tests {
             &mut out,
         );
         p.handle(Event::Want { client: b, n: 1 }, &mut out);
+        assert!(revoked(&out).is_empty());
+    }
+
+    #[test]
+    fn a_window_released_after_its_thief_left_goes_back_to_the_pool() {
+        let (mut p, a, b, mut out) = a_then_b(16);
+        let last = *p.ledger.held(a).last().unwrap();
         assert_eq!(revoked(&out), vec![(a, vec![last.0])]);
-        // A window released after its thief got other work goes back to the
-        // pool, not to the thief.
         out.clear();
         p.handle(Event::Lost(b), &mut out);
         p.handle(
