@@ -8,15 +8,24 @@
 //! Radiance keeps each source's hit rate across all rays; that depends on
 //! the order rays are traced in, so here the hit rate is that of this
 //! call's tested samples (Radiance's own prior is 50%): the result is a
-//! pure function of the ray. Radiance's shadow cache drops a sample of an
-//! unpartitioned source (the sun, a small or far lamp) whose cached blocker
-//! stops it before it is tested; here such a sample is tested, and when
-//! blocked it counts neither toward the minimum of tests nor toward the hit
-//! rate. Counting it made every untested panel of the conference room
-//! count as half visible wherever the sun (brightest, tested first) was
-//! behind a wall: 1-2% darker than rpict at `-ab 2`. The renderer's own
-//! shadow cache (render/obstruct.rs) then makes most such tests cost one
-//! primitive intersection, without changing any answer.
+//! pure function of the ray.
+//!
+//! Radiance's shadow cache first tests the sample of every unpartitioned
+//! source (the sun, a small or far lamp) against the last surface that
+//! blocked that source, and drops it from the list when blocked, before
+//! sorting: it is never added, it counts toward neither the minimum of
+//! tests nor the hit rate, and it is no part of the untested rest. Scanline
+//! order keeps that cache nearly always right, so here such a sample is
+//! shadow tested before sorting, as a perfect cache would answer: blocked,
+//! it is dropped; visible, its test is kept and it is added at its tested
+//! value wherever it falls in the list. Adding untested ones at the hit
+//! rate instead lit the floor of the conference room by far panels that
+//! the table hides: 3.7% above rpict's (and the exact) value there at
+//! `-ab 0`. Counting blocked ones as misses made every untested panel count
+//! as half visible wherever the sun was behind a wall: 1-2% darker than
+//! rpict at `-ab 2`. The renderer's own shadow cache (render/obstruct.rs)
+//! makes most such tests cost one primitive intersection, without changing
+//! any answer.
 
 use super::{sample::for_each_sample, shape::aim};
 use crate::color::{bright, Color};
@@ -38,8 +47,9 @@ struct Contrib {
     val: Color,
     brt: f64,
     tail: f64,
-    /// The source gave this one sample only (it was not partitioned).
-    single: bool,
+    /// The shadow test's transmission, when it was done before sorting
+    /// (the sample of an unpartitioned source, found visible).
+    known: Option<Color>,
 }
 
 thread_local! {
@@ -91,14 +101,16 @@ pub fn direct<T: Tracer>(
                         val,
                         brt,
                         tail: 0.0,
-                        single: false,
+                        known: None,
                     });
                 }
             },
         );
-        if samples == 1 {
-            for c in &mut list[first..] {
-                c.single = true;
+        if samples == 1 && list.len() > first {
+            let c = &mut list[first];
+            match shadow_test(c, ctx, env, tracer) {
+                Some(t) => c.known = Some(t),
+                None => list.truncate(first),
             }
         }
     }
@@ -107,8 +119,22 @@ pub fn direct<T: Tracer>(
     total
 }
 
+/// The transmission toward a contribution's source, `None` when blocked.
+fn shadow_test<T: Tracer>(
+    c: &Contrib,
+    ctx: &ShadeContext,
+    env: &ShadeEnv,
+    tracer: &mut T,
+) -> Option<Color> {
+    let state = ctx.state.shadow(c.source);
+    let ray = Ray::new(ctx.point, c.dir);
+    let t = tracer.shadow(&ray, Some(ctx.surface), c.dist, &state);
+    (bright(t * env.sources.sources[c.source].emission) > FTINY).then_some(t)
+}
+
 /// Sorts the contributions, shadow tests the significant ones and adds
-/// the rest at the tested hit rate.
+/// the rest at the tested hit rate (or at its tested value, for a sample
+/// tested before sorting).
 fn test_shadows<T: Tracer>(
     list: &mut [Contrib],
     ctx: &ShadeContext,
@@ -125,42 +151,31 @@ fn test_shadows<T: Tracer>(
     }
     let nshadcheck = ((n as f64).powf(env.opts.dc) + 0.5) as usize;
     let thresh = env.opts.dt / ctx.state.weight;
-    // `counted`: the tested samples that count toward the minimum and the
-    // hit rate. A blocked sample of a source that gave one sample only is
-    // left out of both, as Radiance's shadow cache leaves it out of its
-    // list (`srcblocked` finds the cached blocker first).
-    let (mut total, mut nhits, mut sn, mut counted) = (Color::ZERO, 0usize, 0usize, 0usize);
+    let (mut total, mut nhits, mut sn) = (Color::ZERO, 0usize, 0usize);
     while sn < n {
         let rest = if sn + nshadcheck >= n {
             list[sn].tail
         } else {
             list[sn].tail - list[sn + nshadcheck].tail
         };
-        if counted >= MINSHADCNT && rest < thresh * bright(accum + total) {
+        if sn >= MINSHADCNT && rest < thresh * bright(accum + total) {
             break;
         }
         let c = list[sn];
         sn += 1;
-        let state = ctx.state.shadow(c.source);
-        let ray = Ray::new(ctx.point, c.dir);
-        let t = tracer.shadow(&ray, Some(ctx.surface), c.dist, &state);
-        if bright(t * env.sources.sources[c.source].emission) <= FTINY {
-            counted += usize::from(!c.single);
-            continue;
+        let known = c.known.or_else(|| shadow_test(&c, ctx, env, tracer));
+        if let Some(t) = known {
+            total += c.val * t;
+            nhits += 1;
         }
-        total += c.val * t;
-        nhits += 1;
-        counted += 1;
     }
-    if sn < n {
-        let prob = if counted > 0 {
-            nhits as f64 / counted as f64
-        } else {
-            0.25
-        };
-        for c in &list[sn..] {
-            total += c.val * prob.min(1.0);
-        }
+    let prob = if sn > 0 {
+        nhits as f64 / sn as f64
+    } else {
+        0.25
+    };
+    for c in &list[sn..] {
+        total += c.val * c.known.unwrap_or(Color::splat(prob.min(1.0)));
     }
     total
 }

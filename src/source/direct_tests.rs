@@ -1,6 +1,6 @@
 //! Direct lighting behaviour: ambient value, source visibility, glow
-//! radius, spotlights, shadows through glass, a mirror image, and the
-//! `-dt` shortcut.
+//! radius, spotlights, shadows through glass and a mirror image (the `-dt`
+//! shortcut: untested_tests.rs).
 
 use super::tests::{close, irradiance_opts, setup, L};
 use crate::color::Color;
@@ -9,35 +9,6 @@ use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
 use crate::raytrace::Ray;
 use glam::DVec3;
 use std::f64::consts::PI;
-
-/// Irradiance (the `y` of an irradiance-mode trace) at the origin, facing
-/// up, under `-dt dt`: the probe of the source-testing tests below.
-fn irradiance_at_origin(
-    mats: &MaterialTable,
-    sources: &crate::source::SourceSet,
-    shapes: &[(Shape, usize)],
-    dt: f64,
-) -> f64 {
-    let opts = RenderOptions {
-        dt,
-        ..irradiance_opts()
-    };
-    let env = ShadeEnv {
-        materials: mats,
-        sources,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, shapes.to_vec());
-    let ray = Ray::new(DVec3::new(0.0, 0.0, 1e-3), -DVec3::Z);
-    tr.trace(&ray, None, &RayState::primary()).y
-}
-
-/// Irradiance at the origin from a sphere of radiance `l` and radius 0.5
-/// centred at (x, 0, 2): pi L r^2 h / d^3.
-fn sphere_e(l: f64, x: f64) -> f64 {
-    let d2: f64 = x * x + 4.0;
-    PI * l * 0.25 * 2.0 / (d2 * d2.sqrt())
-}
 
 #[test]
 fn ambient_value_and_radiance_mode() {
@@ -256,68 +227,6 @@ fn mirror_shows_light_at_the_right_place() {
 }
 
 #[test]
-fn direct_threshold_skips_dim_shadow_tests() {
-    // Two bright spheres and one dim one hidden behind a black disc.
-    let mut set = setup(("light", &[L, L, L]), "sphere", &[2.0, 0.0, 2.0, 0.5], None);
-    set.shapes[0].0 = Shape::Sphere {
-        c: DVec3::new(2.0, 0.0, 2.0),
-        r: 0.5,
-    };
-    let m = set.shapes[0].1;
-    let s2 = prim(
-        &mut set.scene,
-        Some(m),
-        "sphere",
-        "s2",
-        &[],
-        &[-2.0, 0.0, 2.0, 0.5],
-    );
-    let dim = prim(&mut set.scene, None, "light", "dim", &[], &[1.0, 1.0, 1.0]);
-    let s3 = prim(
-        &mut set.scene,
-        Some(dim),
-        "sphere",
-        "s3",
-        &[],
-        &[0.0, 0.0, 2.0, 0.5],
-    );
-    let black = prim(&mut set.scene, None, "plastic", "black", &[], &[0.0; 5]);
-    set.shapes.push((
-        Shape::Sphere {
-            c: DVec3::new(-2.0, 0.0, 2.0),
-            r: 0.5,
-        },
-        m,
-    ));
-    set.shapes.push((
-        Shape::Sphere {
-            c: DVec3::new(0.0, 0.0, 2.0),
-            r: 0.5,
-        },
-        dim,
-    ));
-    set.shapes.push((
-        Shape::Disc {
-            c: DVec3::new(0.0, 0.0, 1.0),
-            n: DVec3::Z,
-            r: 0.3,
-        },
-        black,
-    ));
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let surfaces = [(0, 1), (1, 3), (2, s2), (3, s3)];
-    let sources = crate::source::SourceSet::build(&set.scene, &mats, &surfaces).unwrap();
-    assert_eq!(sources.len(), 3);
-    let run = |dt: f64| irradiance_at_origin(&mats, &sources, &set.shapes, dt);
-    let (bright, dimmed) = (2.0 * sphere_e(L, 2.0), sphere_e(1.0, 0.0));
-    // -dt 0 tests every source: the dim one is hidden.
-    close(run(0.0), bright, 1e-9, "dt 0");
-    // At the default -dt, the dim source is below threshold and added at the
-    // tested hit rate (both tested ones visible: 1).
-    close(run(0.05), bright + dimmed, 1e-9, "dt .05");
-}
-
-#[test]
 fn illum_is_a_source_but_not_seen() {
     // An illum disc with no alternate over the ground: it lights the
     // ground, and a view ray sees through it.
@@ -351,64 +260,4 @@ fn illum_is_a_source_but_not_seen() {
     // (the exact pi L R^2 / (h^2 + R^2) is 1% less).
     let e = PI * L * 0.01;
     close(seen.y, 0.5 / PI * e, 1e-6, "illum");
-}
-
-#[test]
-fn blocked_single_sample_source_does_not_lower_the_untested_estimate() {
-    // A very bright sphere behind a black disc (tested first, blocked), a
-    // bright visible one and two dim visible ones. The blocked sample is of
-    // an unpartitioned source, which Radiance's shadow cache drops before
-    // testing: it must not count as a miss for the untested dim one, so
-    // the estimate at -dt .05 equals the exact answer of -dt 0.
-    let big = 100.0 * L;
-    let mut set = setup(
-        ("light", &[big, big, big]),
-        "sphere",
-        &[2.0, 0.0, 2.0, 0.5],
-        None,
-    );
-    set.shapes[0].0 = Shape::Sphere {
-        c: DVec3::new(2.0, 0.0, 2.0),
-        r: 0.5,
-    };
-    let mut surfaces: Vec<(u32, usize)> = vec![(0, 1)];
-    let bright = prim(&mut set.scene, None, "light", "bright", &[], &[L, L, L]);
-    let l = 1e-3 * L;
-    let dim = prim(&mut set.scene, None, "light", "dim", &[], &[l, l, l]);
-    for (k, (m, c)) in [
-        (bright, DVec3::new(-2.0, 0.0, 2.0)),
-        (dim, DVec3::new(0.0, 0.0, 2.0)),
-        (dim, DVec3::new(0.0, 2.0, 2.0)),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let name = format!("s{k}");
-        let args = [c.x, c.y, c.z, 0.5];
-        let p = prim(&mut set.scene, Some(m), "sphere", &name, &[], &args);
-        set.shapes.push((Shape::Sphere { c, r: 0.5 }, m));
-        surfaces.push((set.shapes.len() as u32 - 1, p));
-    }
-    let black = prim(&mut set.scene, None, "plastic", "black", &[], &[0.0; 5]);
-    set.shapes.push((
-        Shape::Disc {
-            c: DVec3::new(1.0, 0.0, 1.0),
-            n: DVec3::new(1.0, 0.0, 1.0).normalize(),
-            r: 0.4,
-        },
-        black,
-    ));
-    surfaces.insert(1, (1, 3));
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = crate::source::SourceSet::build(&set.scene, &mats, &surfaces).unwrap();
-    assert_eq!(sources.len(), 4);
-    let run = |dt: f64| irradiance_at_origin(&mats, &sources, &set.shapes, dt);
-    let want = sphere_e(L, 2.0) + sphere_e(l, 0.0) + sphere_e(l, 2.0);
-    close(run(0.0), want, 1e-9, "dt 0: the big one is hidden");
-    close(
-        run(0.05),
-        want,
-        1e-9,
-        "dt .05: the last dim one at hit rate 1",
-    );
 }

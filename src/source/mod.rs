@@ -32,6 +32,8 @@ mod shape;
 #[cfg(test)]
 mod tests;
 mod triangulate;
+#[cfg(test)]
+mod untested_tests;
 
 pub use direct::direct;
 pub use draw::{draw_sources, small_sources, source_poly, ImagePoly, SmallSource};
