@@ -53,8 +53,8 @@ if [ "$mode" = full ]; then
   bw=()
   for n in 1024 4096 8192 16384; do
     ours $scene $view "$fw/big-w$n.hdr" "${big[@]}" --strategy window --windows "$n" --order forward \
-      --clients 1 --client-threads 1 --cost-map "$fw/big-w$n.json" > /dev/null
-    bw+=("$fw/big-w$n.json")
+      --clients 1 --client-threads 1 --cost-map "$fw/big-wcost-$n.json" > /dev/null
+    bw+=("$fw/big-wcost-$n.json")
   done
   for cost in own paper; do
     scale=(); [ $cost = paper ] && scale=(--sequential-seconds 3290)
