@@ -11,8 +11,11 @@
 #   bench/ambient-cpu.sh                 # prints the table
 #   BASE=/path/to/old/render ROUNDS=3 bench/ambient-cpu.sh
 # Every run: 256x256, -ps 4 (rpict's default), -lw 1e-4 on both sides
-# (rpict's default; radfarm's is 1e-3); radfarm --threads 1 --seed 1; rpict
-# after oconv (oconv not timed). Images are deterministic, so the errors
+# (rpict's default; radfarm's is 1e-3); radfarm --threads 1 at the default
+# --seed 0 (the references' halves are seeds 1 and 2: a render with seed 1
+# shares half 1's random numbers, pixel jitter included, and came out 18%
+# closer to the reference than independent ones at Cornell -ad 512); rpict after oconv
+# (oconv not timed). Images are deterministic, so the errors
 # are those of the last round.
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
@@ -47,10 +50,10 @@ for spec in cornell:front conference:overview; do
     for _ in $(seq "$ROUNDS"); do
       if [ -n "$BASE" ]; then
         # shellcheck disable=SC2086
-        tb+=("$(cpu "$o.tb" "$BASE" "$dir/$scene.rad" $s -vf "$dir/$view.vf" --threads 1 --seed 1 -o "$o-base.hdr")")
+        tb+=("$(cpu "$o.tb" "$BASE" "$dir/$scene.rad" $s -vf "$dir/$view.vf" --threads 1 -o "$o-base.hdr")")
       fi
       # shellcheck disable=SC2086
-      tn+=("$(cpu "$o.tn" "$render" "$dir/$scene.rad" $s -vf "$dir/$view.vf" --threads 1 --seed 1 -o "$o.hdr" --stats "$o.json")")
+      tn+=("$(cpu "$o.tn" "$render" "$dir/$scene.rad" $s -vf "$dir/$view.vf" --threads 1 -o "$o.hdr" --stats "$o.json")")
       # shellcheck disable=SC2086
       tr+=("$(cd "$dir" && cpu "$o.tr" sh -c "rpict $s -vf $view.vf $out/$scene.oct > $o-rpict.hdr")")
     done
