@@ -231,54 +231,39 @@ impl Renderer {
         if o == src.surface || !self.blockers.may_block(o) {
             return false;
         }
-        let mut tests = 0;
-        let stops = self.blocker_stops(env, ray, leaving, tmax, state, src, o, &mut tests);
+        // Surface `o` alone must stop the ray as the walk would at it, with
+        // no part of the source in front.
+        let surfaces = &self.geometry.surfaces;
+        let mut tests = 1;
+        let stops = 'test: {
+            // The same limit as the walk's first intersection.
+            let lim = tmax * (1.0 - 1e-9);
+            let Some(t) = surfaces[o as usize]
+                .object
+                .intersect(ray, lim, leaving == Some(o))
+            else {
+                break 'test false;
+            };
+            // Radiance's srcblocked: a local source in front of the blocker
+            // is seen (distant sources are not surfaces of the BVH).
+            if let Some(s) = surfaces.get(src.surface as usize) {
+                tests += 1;
+                if s.object
+                    .intersect(ray, t, leaving == Some(src.surface))
+                    .is_some()
+                {
+                    break 'test false;
+                }
+            }
+            let hit = self.surface_hit(self.geometry.hit(ray, o, t));
+            shadow_pass_at(env, ray, state, &hit).1 == ShadowPass::Blocked
+        };
         count(|c| {
             c.intersections += tests;
             c.shadow_cache_checks += 1;
             c.shadow_cache_hits += u64::from(stops);
         });
         stops
-    }
-
-    /// True if surface `o` alone stops the ray as the walk would at it,
-    /// with no part of the source `src` in front; `tests` counts the
-    /// primitive tests made.
-    #[allow(clippy::too_many_arguments)]
-    fn blocker_stops(
-        &self,
-        env: &ShadeEnv,
-        ray: &Ray,
-        leaving: Option<u32>,
-        tmax: f64,
-        state: &RayState,
-        src: &LightSource,
-        o: u32,
-        tests: &mut u64,
-    ) -> bool {
-        let surfaces = &self.geometry.surfaces;
-        // The same limit as the walk's first intersection.
-        let lim = tmax * (1.0 - 1e-9);
-        *tests += 1;
-        let Some(t) = surfaces[o as usize]
-            .object
-            .intersect(ray, lim, leaving == Some(o))
-        else {
-            return false;
-        };
-        // Radiance's srcblocked: a local source in front of the blocker is
-        // seen (distant sources are not surfaces of the BVH).
-        if let Some(s) = surfaces.get(src.surface as usize) {
-            *tests += 1;
-            if s.object
-                .intersect(ray, t, leaving == Some(src.surface))
-                .is_some()
-            {
-                return false;
-            }
-        }
-        let hit = self.surface_hit(self.geometry.hit(ray, o, t));
-        shadow_pass_at(env, ray, state, &hit).1 == ShadowPass::Blocked
     }
 
     /// After the full walk of a shadow ray to source `sn` in `bin` gave 0
