@@ -32,7 +32,7 @@ fn records(n: u32) -> Vec<AmbientRecord> {
                 value: DVec3::new(k.get(8), k.get(9) * 10.0, k.get(10) * 1e-3),
                 pos_gradient: [g(11), g(12) * 5.0],
                 dir_gradient: [g(13), g(14)],
-                corral: (k.bits(15) & 0xffff_ffff) as u32,
+                corral: (k.get(15) * 4_294_967_296.0) as u32,
             }
         })
         .collect()
