@@ -80,6 +80,26 @@ fn stratified(rindex: u64, h: u64) -> u64 {
     carry_hash(shuffled, h).reverse_bits()
 }
 
+/// Point `n` of the base-2 (0,2)-sequence (van der Corput and Sobol's
+/// second dimension), digitally shifted by `first`: point 0 is `first`,
+/// and points 0 to 2^m - 1 together put one point in every base-2
+/// elementary interval of area 2^-m, as the unshifted net does. The shift
+/// is an exclusive or of binary digits, which keeps those strata.
+pub fn shifted_net(first: [f64; 2], n: u32) -> (f64, f64) {
+    let (mut y, mut v) = (0u32, 1u32 << 31);
+    let mut k = n;
+    while k != 0 {
+        if k & 1 != 0 {
+            y ^= v;
+        }
+        k >>= 1;
+        v ^= v >> 1;
+    }
+    const ONE: f64 = (1u64 << 53) as f64;
+    let shift = |f: f64, d: u32| ((f * ONE) as u64 ^ (u64::from(d) << 21)) as f64 / ONE;
+    (shift(first[0], n.reverse_bits()), shift(first[1], y))
+}
+
 impl RandomKey {
     /// The key of sample `sample` of pixel `(x, y)` of frame `frame`.
     #[inline]

@@ -108,3 +108,25 @@ fn frames_are_independent() {
         "{same} of {n} agree"
     );
 }
+
+/// The first 16 points of a shifted net fill every elementary interval of
+/// area 1/16 (16x1, 8x2, 4x4, 2x8, 1x16 boxes), point 0 is the shift (to
+/// 53 bits), and
+/// all stay in [0, 1).
+#[test]
+fn shifted_net_is_a_net() {
+    for first in [[0.0, 0.0], [0.3, 0.7], [0.999_999, 0.123_456_789]] {
+        let pts: Vec<_> = (0..16).map(|n| shifted_net(first, n)).collect();
+        assert!((pts[0].0 - first[0]).abs() < 1e-15 && (pts[0].1 - first[1]).abs() < 1e-15);
+        for bx in 0..=4 {
+            let (nx, ny) = (1u32 << bx, 1u32 << (4 - bx));
+            let mut seen = [false; 16];
+            for &(u, v) in &pts {
+                assert!((0.0..1.0).contains(&u) && (0.0..1.0).contains(&v));
+                let c = ((u * f64::from(nx)) as u32 * ny + (v * f64::from(ny)) as u32) as usize;
+                assert!(!seen[c], "{nx}x{ny} box {c} twice from {first:?}");
+                seen[c] = true;
+            }
+        }
+    }
+}

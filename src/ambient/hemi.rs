@@ -37,6 +37,8 @@ pub(crate) struct AmbSamp {
     /// Normalised brightness for the Hessian (ambcomp.c overwrites the
     /// Y channel of `v` with it).
     pub y: f64,
+    /// The first sample's position in the division, for its super-samples.
+    pub first: [f64; 2],
 }
 
 /// A sampled hemisphere (`AMBHEMI`).
@@ -154,7 +156,14 @@ impl Hemi {
         // (Radiance 6 trades the position in at a global "lot" of earlier
         // rejects instead; that depends on the order of all hemispheres
         // before, which the key must not, so ours draws from the key).
-        let (mut s0, mut s1) = (key.get(0), key.get(1));
+        let (mut s0, mut s1) = if n == 0 {
+            (key.get(0), key.get(1))
+        } else {
+            // Super-samples spread over the division with the first as
+            // one stratified net (rpict's default -u- draws them from
+            // consecutive, anticorrelated entries of its table).
+            crate::random::shifted_net(self.sa[idx].first, n)
+        };
         let to_disk = |s0: f64, s1: f64| {
             square_to_disk(
                 (j as f64 + s1) / self.ns as f64,
@@ -176,6 +185,9 @@ impl Hemi {
                 }
                 (x, y) = to_disk(s0, s1);
             }
+        }
+        if n == 0 {
+            self.sa[idx].first = [s0, s1];
         }
         let zd = (1.0 - x * x - y * y).max(0.0).sqrt();
         let dir = (self.ux * x + self.uy * y + self.normal * zd).normalize();
