@@ -120,6 +120,27 @@ rtrace_image() {
 # compare_ref TEST REF OUT.txt: `render compare` after box reduction to 128.
 compare_ref() { "$render" compare "$1" "$2" --reduce 128 > "$3"; }
 
+# mean_errors REF PICTURE...: each picture against REF after box reduction
+# to 128; prints "mean_rel rel_rmse pictures mean_rel_sd": the means over
+# the pictures, their count, and the sample standard deviation of the mean
+# relative errors (0 for one picture).
+mean_errors() {
+  local ref=$1 p; shift
+  for p in "$@"; do
+    compare_ref "$p" "$ref" "${p%.hdr}.txt"
+    echo "$(figure "${p%.hdr}.txt" mean_rel_error) $(figure "${p%.hdr}.txt" rel_rmse)"
+  done | awk '{ m += $1; r += $2; q += $1 * $1; n++ }
+    END { sd = n > 1 ? sqrt((q - m * m / n) / (n - 1)) : 0; if (sd != sd) sd = 0
+          printf "%.6f %.6f %d %.6f\n", m / n, r / n, n, sd }'
+}
+
+# new_second: waits until the clock's second differs from the last call's,
+# so that rpict -u+ (seeded by time(0)) draws afresh.
+new_second() {
+  while [ "$(date +%s)" = "${last_second:-}" ]; do sleep 0.1; done
+  last_second=$(date +%s)
+}
+
 # reference_dir SCENE VIEW "OPTS": the cache directory of that reference.
 reference_dir() {
   local key

@@ -67,12 +67,20 @@ def table(head, rows):
     return "\n".join(lines) + "\n"
 
 
-def error_pairs(rows, scene, mode):
-    """(setting, ours, theirs) rows of one scene and mode, in setting order."""
+def error_pairs(rows, scene, mode, other=None):
+    """(setting, ours, theirs) rows of one scene and mode, in setting order:
+    theirs is rpict's default (1 thread) or rtrace's (every core), or
+    `other`'s; settings it lacks are left out."""
+    other = other or ("rpict" if mode == "single" else "rtrace")
     ours = [r for r in rows if r["scene"] == scene and r["mode"] == mode and r["program"] == "radfarm"]
     theirs = {r["setting"]: r for r in rows
-              if r["scene"] == scene and r["mode"] == mode and r["program"] != "radfarm"}
-    return [(o["setting"], o, theirs[o["setting"]]) for o in ours]
+              if r["scene"] == scene and r["mode"] == mode and r["program"] == other}
+    return [(o["setting"], o, theirs[o["setting"]]) for o in ours if o["setting"] in theirs]
+
+
+def pictures(r):
+    """How many pictures a row's errors are the mean of (1 in old runs)."""
+    return int(num(r.get("pictures") or "1"))
 
 
 def headline(out, m):
@@ -83,10 +91,26 @@ def headline(out, m):
     for s in scenes:
         pairs = error_pairs(et, s, "single")
         ratios = [num(o["time_s"]) / num(t["time_s"]) for _, o, t in pairs]
-        le = sum(num(o["mean_rel"]) <= num(t["mean_rel"]) for _, o, t in pairs)
+        errs = [num(o["mean_rel"]) / num(t["mean_rel"]) for _, o, t in pairs]
+        le = sum(e <= 1 for e in errs)
+        n = pictures(pairs[0][1])
+        ours = f"radfarm's mean error over {n} seeds" if n > 1 else "radfarm's error"
         rows.append((f"{s}: radfarm time / rpict time, 1 thread, worst setting", max(ratios),
                      "<= 0.7 at rpict's error", "-",
-                     f"radfarm's error <= rpict's at {le} of {len(pairs)} settings"))
+                     f"{ours} <= rpict's at {le} of {len(pairs)} settings"))
+        worst = max(range(len(errs)), key=errs.__getitem__)
+        rows.append((f"{s}: radfarm's error / rpict's, 1 thread, worst setting", errs[worst], "<= 1",
+                     "-", f"{ours} against rpict's default (-u-, one fixed draw) at "
+                     f"{pairs[worst][0]}"))
+        upairs = error_pairs(et, s, "single", "rpict -u+")
+        if upairs:
+            ue = [num(o["mean_rel"]) / num(t["mean_rel"]) for _, o, t in upairs]
+            worst = max(range(len(ue)), key=ue.__getitem__)
+            rows.append((f"{s}: radfarm's error / rpict -u+'s, 1 thread, worst setting", ue[worst],
+                         "<= 1", "-",
+                         f"means over {n} and {pictures(upairs[0][2])} independent pictures "
+                         f"(rpict's expected error); <= 1 at {sum(e <= 1 for e in ue)} of "
+                         f"{len(ue)} settings; worst at {upairs[worst][0]}"))
         pairs = error_pairs(et, s, "cores")
         ratios = [num(o["time_s"]) / num(t["time_s"]) for _, o, t in pairs]
         le = sum(num(o["mean_rel"]) <= num(t["mean_rel"]) for _, o, t in pairs)
@@ -219,16 +243,38 @@ def write(out, md):
     doc.append(f"\n## Error against time\n\n{m['size']}x{m['size']} pictures (rpict's -ps 4 for "
                "rpict and radfarm; rtrace traces every pixel), errors against the reference after "
                "box reduction to 128x128. Times are wall seconds including loading (and oconv).\n")
+    if any(pictures(r) > 1 for r in et):
+        doc.append("\nWhere a program's row is the mean of several pictures (radfarm at several "
+                   "`--seed`s, rpict `-u+`), the errors are means over them and `sd` is the "
+                   "standard deviation of one picture's mean relative error; the time is the "
+                   "median. rpict's default `-u-` draws from one fixed random table, so its "
+                   "picture is the same every run: one draw of its noise. `rpict -u+` pictures "
+                   "are seeded by the clock and independent; their mean is rpict's expected "
+                   "error.\n")
     for s in dict.fromkeys(r["scene"] for r in et):
         for mode, other in (("single", "rpict"), ("cores", f"rtrace -n {m['cores']}")):
             label = "1 thread" if mode == "single" else f"{m['cores']} cores"
             doc.append(f"\n### {s}, {label}: radfarm against {other}\n\n")
-            doc.append(table(["setting", "radfarm s", f"{other} s", "time ratio", "radfarm mean rel.",
-                              f"{other} mean rel.", "radfarm RMSE", f"{other} RMSE"],
-                             [(st, num(o["time_s"]), num(t["time_s"]),
-                               num(o["time_s"]) / num(t["time_s"]), num(o["mean_rel"]),
-                               num(t["mean_rel"]), num(o["rel_rmse"]), num(t["rel_rmse"]))
-                              for st, o, t in error_pairs(et, s, mode)]))
+            pairs = error_pairs(et, s, mode)
+            if mode == "single":
+                extra = {st: t for st, _, t in error_pairs(et, s, mode, "rpict -u+")}
+                head = ["setting", "radfarm s", "rpict s", "time ratio", "radfarm mean rel. (sd, n)",
+                        "rpict mean rel.", "error ratio", "rpict -u+ mean rel. (sd, n)", "radfarm RMSE",
+                        "rpict RMSE"]
+                spread = lambda r: f"{num(r['mean_rel']):.4f} ({num(r.get('mean_rel_sd') or '0'):.4f}, {pictures(r)})"
+                doc.append(table(head, [
+                    (st, num(o["time_s"]), num(t["time_s"]), num(o["time_s"]) / num(t["time_s"]),
+                     spread(o), f"{num(t['mean_rel']):.4f}", num(o["mean_rel"]) / num(t["mean_rel"]),
+                     spread(extra[st]) if st in extra else "-", num(o["rel_rmse"]),
+                     num(t["rel_rmse"])) for st, o, t in pairs]))
+            else:
+                doc.append(table(["setting", "radfarm s", f"{other} s", "time ratio",
+                                  "radfarm mean rel.", f"{other} mean rel.", "radfarm RMSE",
+                                  f"{other} RMSE"],
+                                 [(st, num(o["time_s"]), num(t["time_s"]),
+                                   num(o["time_s"]) / num(t["time_s"]), num(o["mean_rel"]),
+                                   num(t["mean_rel"]), num(o["rel_rmse"]), num(t["rel_rmse"]))
+                                  for st, o, t in pairs]))
             doc.append("\n" + img(f"error-{s}-{mode}.png"))
 
     t2 = read(out, "table2.csv")
@@ -365,6 +411,16 @@ def check(out, md):
                 n = sum(r["scene"] == s and r["mode"] == mode and r["program"] == prog for r in et)
                 if n < 2:
                     bad.append(f"error_time.csv: {s} {mode} {prog} has {n} settings (at least 2)")
+            m = meta(out)
+            want = [("radfarm", len(m.get("seeds", "0").split()))]
+            if int(m.get("rpict_random", "0")) > 0:
+                want.append(("rpict -u+", int(m["rpict_random"])))
+            for prog, n in want:
+                rs = [r for r in et if r["scene"] == s and r["mode"] == "single" and r["program"] == prog]
+                if not rs:
+                    bad.append(f"error_time.csv: {s} has no {prog} rows")
+                bad += [f"error_time.csv: {s} {prog} at {r['setting']}: {pictures(r)} pictures, "
+                        f"not {n}" for r in rs if pictures(r) != n]
     if "threads.csv" in files:
         bad += [f"threads.csv: {r['threads']} threads gave a different image at {r['setting']}"
                 for r in read(out, "threads.csv") if r["identical"] == "no"]

@@ -10,6 +10,9 @@
 #   BENCH_SCALE=F     multiplies every picture size (full at 2 makes 256x256
 #                     error sweeps and 512x512 farm runs; not timed end to end)
 #   BENCH_REPS=N      timed repeats (interleaved; medians are quoted)
+#   BENCH_SEEDS="S.." radfarm's seeds in the 1-thread error sweep (the mean
+#                     error over them is its figure; quick 0, full 0 3 4 5 6)
+#   BENCH_RPICT_RANDOM=N  rpict -u+ pictures per setting (quick 0, full 3)
 #   BENCH_PROFILE=dev use the debug build (CI: `cargo test` built it)
 #   BENCH_OUT=DIR     where CSVs, plots and BENCHMARKS.md go instead
 #   BENCH_FRESH_REF=1 remake the cached references (target/bench-cache)
@@ -32,6 +35,8 @@ case $mode in
     REF_SIZE=$SIZE
     SETTINGS=("-ab 1 -ad 64 -as 16 -aa .3" "-ab 2 -ad 128 -as 32 -aa .25")
     REPS=${BENCH_REPS:-1}
+    read -r -a SEEDS <<< "${BENCH_SEEDS:-0}"
+    RPICT_RANDOM=${BENCH_RPICT_RANDOM:-0}
     FARM_SIZE=$(scale 128)
     FARM_OPTS="-ab 1 -ad 128 -as 32 -aa .2"
     ANIM_SIZE=$(scale 64)
@@ -59,6 +64,13 @@ case $mode in
     SETTINGS=("-ab 1 -ad 64 -as 16 -aa .4" "-ab 1 -ad 128 -as 32 -aa .3"
       "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
     REPS=${BENCH_REPS:-3}
+    # radfarm's error moves from seed to seed by 2 to 4% at -ab 2 (one
+    # standard deviation) and more at -ab 1, so one picture cannot rank
+    # it against rpict: the mean over 5 seeds (not 1 and 2, the
+    # references' halves) is its figure, and rpict's expected error is the
+    # mean of 3 independent -u+ pictures, beside its default one.
+    read -r -a SEEDS <<< "${BENCH_SEEDS:-0 3 4 5 6}"
+    RPICT_RANDOM=${BENCH_RPICT_RANDOM:-3}
     FARM_SIZE=$(scale 256)
     FARM_OPTS="-ab 1 -ad 256 -as 64 -aa .15"
     ANIM_SIZE=$(scale 128)
@@ -122,6 +134,8 @@ cat > "$out/meta.txt" <<EOF
 mode=$mode
 scale=${BENCH_SCALE:-1}
 reps=$REPS
+seeds=${SEEDS[*]}
+rpict_random=$RPICT_RANDOM
 profile=${BENCH_PROFILE:-release}
 command=${BENCH_SCALE:+BENCH_SCALE=$BENCH_SCALE }${BENCH_REPS:+BENCH_REPS=$BENCH_REPS }${BENCH_PROFILE:+BENCH_PROFILE=$BENCH_PROFILE }bench/run.sh $mode
 date=$(date -u '+%Y-%m-%d %H:%M UTC')
