@@ -162,15 +162,16 @@ rpict_reference() {
     rm -f "$dir/rpict.tmp.hdr.oct"
     mv "$dir/rpict.tmp.hdr" "$dir/rpict.hdr"
   fi
-  # A second rpict picture, its jitter moved from rpict's default .67 to
-  # .66: rpict has no seed, and this moves every primary ray and so every
-  # sample after it. The two together are rpict's reference made as ours
-  # is (two independent pictures, averaged).
-  if [ ! -f "$dir/rpict2.hdr" ]; then
+  # A second rpict picture, drawn at random (-u+, seeded by the clock):
+  # rpict's default -u- draws every picture from one fixed table, whatever
+  # the jitter, so a second -u- picture (at another -pj) would share its
+  # random numbers. The two together are rpict's reference made as ours is
+  # (two independent pictures, averaged).
+  if [ ! -f "$dir/rpict2u.hdr" ]; then
     # shellcheck disable=SC2086
-    theirs "$1" "$2" "$dir/rpict2.tmp.hdr" $3 -pj .66 > /dev/null
-    rm -f "$dir/rpict2.tmp.hdr.oct"
-    mv "$dir/rpict2.tmp.hdr" "$dir/rpict2.hdr"
+    theirs "$1" "$2" "$dir/rpict2u.tmp.hdr" $3 -u+ > /dev/null
+    rm -f "$dir/rpict2u.tmp.hdr.oct"
+    mv "$dir/rpict2u.tmp.hdr" "$dir/rpict2u.hdr"
   fi
 }
 
@@ -214,9 +215,10 @@ reference() {
   fi
   # rpict's two pictures against each other (its own noise), and their
   # mean (rpict's reference) against ours: reference against reference.
-  if [ ! -f "$dir/rpict-mean.txt" ] || [ "$dir/ref.hdr" -nt "$dir/rpict-mean.txt" ]; then
-    compare_ref "$dir/rpict2.hdr" "$dir/rpict.hdr" "$dir/rpicts.txt"
-    pcomb -s .5 "$dir/rpict.hdr" -s .5 "$dir/rpict2.hdr" > "$dir/rpict-mean.hdr"
+  if [ ! -f "$dir/rpict-mean.txt" ] || [ "$dir/ref.hdr" -nt "$dir/rpict-mean.txt" ] ||
+    [ "$dir/rpict2u.hdr" -nt "$dir/rpict-mean.txt" ]; then
+    compare_ref "$dir/rpict2u.hdr" "$dir/rpict.hdr" "$dir/rpicts.txt"
+    pcomb -s .5 "$dir/rpict.hdr" -s .5 "$dir/rpict2u.hdr" > "$dir/rpict-mean.hdr"
     compare_ref "$dir/rpict-mean.hdr" "$dir/ref.hdr" "$dir/rpict-mean.txt"
   fi
   echo "$dir/ref.hdr"

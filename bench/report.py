@@ -134,7 +134,7 @@ def headline(out, m):
         rpr = [num(r["mean_rel"]) for r in refs
                if r["scene"] == s and r["comparison"].startswith("rpict's reference")]
         rpp = [num(r["mean_rel"]) for r in refs
-               if r["scene"] == s and r["comparison"].startswith("rpict -pj")]
+               if r["scene"] == s and r["comparison"] in ("rpict vs rpict -u+", "rpict -pj .67 vs rpict -pj .66")]
         if rpr and rpp:
             rows.append((f"{s}: rpict's reference (its two pictures, averaged) against ours",
                          rpr[0], f"within the noise ({halves:.4f})", "-",

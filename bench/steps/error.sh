@@ -14,7 +14,7 @@ for spec in "${SCENES[@]}"; do
     "$(figure "$rd/halves.txt" rel_rmse)" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a + b }')"
   row references.csv "$scene" "rpict vs the reference" "$(figure "$rd/rpict.txt" mean_rel_error)" \
     "$(figure "$rd/rpict.txt" rel_rmse)" "$tr"
-  row references.csv "$scene" "rpict -pj .67 vs rpict -pj .66" "$(figure "$rd/rpicts.txt" mean_rel_error)" \
+  row references.csv "$scene" "rpict vs rpict -u+" "$(figure "$rd/rpicts.txt" mean_rel_error)" \
     "$(figure "$rd/rpicts.txt" rel_rmse)" "$tr"
   row references.csv "$scene" "rpict's reference (mean of both) vs the reference" \
     "$(figure "$rd/rpict-mean.txt" mean_rel_error)" "$(figure "$rd/rpict-mean.txt" rel_rmse)" "$tr"
