@@ -3,9 +3,9 @@
 # same scenes, options and machine, in the same run, and the paper's
 # Tables 2 to 6 (Villatoro et al., section 7).
 #   bench/run.sh quick   # small pictures, every table with its rows (<= 5 min)
-#   bench/run.sh full    # the figures for BENCHMARKS.md (<= 60 min; 6.4 min
-#                        # with the references cached on a quiet machine,
-#                        # about 20 more to make them)
+#   bench/run.sh full    # the figures for BENCHMARKS.md (<= 60 min; 14.6 min
+#                        # with radfarm's halves and rpict's -u+ pictures
+#                        # remade, about 20 in all to make every reference)
 # Environment:
 #   BENCH_SCALE=F     multiplies every picture size (full at 2 makes 256x256
 #                     error sweeps and 512x512 farm runs; not timed end to end)
