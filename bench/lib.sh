@@ -135,10 +135,28 @@ mean_errors() {
 }
 
 # new_second: waits until the clock's second differs from the last call's,
-# so that rpict -u+ (seeded by time(0)) draws afresh.
+# so that rpict -u+ (seeded by time(0)) draws afresh. time(0) reads the
+# kernel's coarse clock, which lags `date` by up to a tick: an rpict
+# started within a few ms of the new second still sees the old one (seen
+# here: two pictures, 1 s apart by `date`, pixel for pixel the same), so
+# the wait ends 0.05 s into the second.
 new_second() {
   while [ "$(date +%s)" = "${last_second:-}" ]; do sleep 0.1; done
+  sleep 0.05
   last_second=$(date +%s)
+}
+
+# distinct_pictures A.hdr B.hdr ...: fails, naming them, if two pictures
+# have the same pixels (headers aside): rpict -u+ pictures that share a
+# seed are one draw, not independent ones.
+distinct_pictures() {
+  local p dup
+  dup=$(for p in "$@"; do echo "$(sed '1,/^-Y /d' "$p" | md5sum | cut -d' ' -f1) $p"; done |
+    sort | awk '$1 == last { print prev, $2 } { last = $1; prev = $2 }')
+  if [ -n "$dup" ]; then
+    echo "bench: pictures with the same pixels (one draw, not independent): $dup" >&2
+    return 1
+  fi
 }
 
 # reference_dir SCENE VIEW "OPTS": the cache directory of that reference.

@@ -74,6 +74,8 @@ for spec in "${SCENES[@]}"; do
     row error_time.csv "$scene" single rpict "${SETTINGS[$k]}" "$(median ${times[$k.rpict]})" \
       $(mean_errors "$ref" "$base-rpict.hdr")
     if [ "$RPICT_RANDOM" -gt 0 ]; then
+      # shellcheck disable=SC2046
+      distinct_pictures $(seq -f "$base-rpictu-%g.hdr" "$RPICT_RANDOM")
       # shellcheck disable=SC2086
       row error_time.csv "$scene" single "rpict -u+" "${SETTINGS[$k]}" "$(median ${times[$k.rpictu]})" \
         $(mean_errors "$ref" $(seq -f "$base-rpictu-%g.hdr" "$RPICT_RANDOM"))
