@@ -14,6 +14,7 @@
 #     the same -ad, with both errors (256x256 -ps 1).
 # Every comparison is after box reduction to 128x128.
 # (d) threads: --threads 2 against --threads 1, wall time ratio.
+# Times in (b) and (d) are medians of $ROUNDS (default 3) interleaved rounds.
 # rpict's -lw default is 1e-4 (rpict -defaults), radfarm's 1e-3: every run
 # here passes -lw 1e-4 to both. Times include loading (and oconv for rpict).
 # The references are made once and cached (lib.sh `reference`, shared with
@@ -25,6 +26,7 @@ bench_setup ambient release
 REF=${REF:-"-ab 2 -ad 2048 -as 0 -aa .1 -ar 128"}
 REF_CONFERENCE=${REF_CONFERENCE:-"-ab 2 -ad 8192 -as 0 -aa .1 -ar 128"}
 REF_SIZE_CONFERENCE=${REF_SIZE_CONFERENCE:-256}
+ROUNDS=${ROUNDS:-3}
 SETTINGS=("-ab 1 -ad 128 -as 32 -aa .3" "-ab 2 -ad 256 -as 64 -aa .2" "-ab 2 -ad 512 -as 128 -aa .15")
 scenes=(cornell:front conference:overview)
 fig() { figure "$@"; }
@@ -51,15 +53,19 @@ for spec in "${scenes[@]}"; do
 done
 
 echo
-echo "(b) speed against error: 256x256 -ps 4 (rpict's default), single thread, vs the reference"
+echo "(b) speed against error: 256x256 -ps 4 (rpict's default), single thread, vs the reference; wall times are medians of $ROUNDS interleaved rounds"
 printf '%-11s %-30s %8s %8s %8s %8s %8s %8s %6s\n' scene setting t_ours t_rpict \
   mre_ours mre_rp rmse_our rmse_rp ratio
 for spec in "${scenes[@]}"; do
   scene=${spec%%:*}; view=${spec##*:}
   for k in "${!SETTINGS[@]}"; do
     set_=${SETTINGS[$k]}
-    to=$(ours "$scene" "$view" "$work/$scene-s$k.hdr" $set_ -x 256 -y 256 --threads 1)
-    tp=$(theirs "$scene" "$view" "$work/$scene-s$k-rpict.hdr" $set_ -x 256 -y 256)
+    to=(); tp=()
+    for _ in $(seq "$ROUNDS"); do
+      to+=("$(ours "$scene" "$view" "$work/$scene-s$k.hdr" $set_ -x 256 -y 256 --threads 1)")
+      tp+=("$(theirs "$scene" "$view" "$work/$scene-s$k-rpict.hdr" $set_ -x 256 -y 256)")
+    done
+    to=$(median "${to[@]}"); tp=$(median "${tp[@]}")
     cmp "$work/$scene-s$k.hdr" "${ref[$scene]}" "$work/$scene-s$k.txt"
     cmp "$work/$scene-s$k-rpict.hdr" "${ref[$scene]}" "$work/$scene-s$k-rpict.txt"
     printf '%-11s %-30s %8.2f %8.2f %8s %8s %8s %8s %6.2f\n' "$scene" "$set_" "$to" "$tp" \
@@ -83,7 +89,11 @@ done
 echo
 set_=${SETTINGS[1]}
 echo "(d) threads: conference, $set_, 256x256"
-t1=$(ours conference overview "$work/thr1.hdr" $set_ -x 256 -y 256 --threads 1)
-t2=$(ours conference overview "$work/thr2.hdr" $set_ -x 256 -y 256 --threads 2)
-printf 'threads 1 %8.2f s\nthreads 2 %8.2f s\nratio 1/2 %8.2f (load average %s)\n' "$t1" "$t2" \
-  "$(echo "$t1 / $t2" | bc -l)" "$(cut -d' ' -f1-3 /proc/loadavg)"
+t1=(); t2=()
+for _ in $(seq "$ROUNDS"); do
+  t1+=("$(ours conference overview "$work/thr1.hdr" $set_ -x 256 -y 256 --threads 1)")
+  t2+=("$(ours conference overview "$work/thr2.hdr" $set_ -x 256 -y 256 --threads 2)")
+done
+printf 'threads 1 %s, median %.2f s\nthreads 2 %s, median %.2f s\nratio 1/2 %8.2f (load average %s)\n' \
+  "${t1[*]}" "$(median "${t1[@]}")" "${t2[*]}" "$(median "${t2[@]}")" \
+  "$(echo "$(median "${t1[@]}") / $(median "${t2[@]}")" | bc -l)" "$(cut -d' ' -f1-3 /proc/loadavg)"
