@@ -29,7 +29,7 @@ PARTITION_NAMES = {"uniform": "Uniform", "5r": "Estim.5a (5 rays, counting rays)
                    "20r": "Estim.20a (20 rays, counting rays)",
                    "20i": "Estim.20b (20 rays, counting intersections)", "optimum": "Optimum"}
 TEXT_COLUMNS = {"scene", "comparison", "mode", "program", "setting", "share", "partition",
-                "balance", "source", "method", "figure", "target", "paper", "note", "identical",
+                "balance", "source", "method", "figure", "target", "verdict", "paper", "note", "identical",
                 "order"}
 SECTIONS = ["Headline figures", "References", "Error against time", "Table 2", "Tables 3 and 4",
             "Table 5", "Table 6", "Animation", "Simulator output"]
@@ -95,16 +95,20 @@ def headline(out, m):
         le = sum(e <= 1 for e in errs)
         n = pictures(pairs[0][1])
         ours = f"radfarm's mean error over {n} seeds" if n > 1 else "radfarm's error"
+        upairs = error_pairs(et, s, "single", "rpict -u+")
+        ue = [num(o["mean_rel"]) / num(t["mean_rel"]) for _, o, t in upairs]
+        # The target is a time at rpict's error: met only where the error
+        # is at or under rpict's expected (-u+) error at every setting too.
+        at_error = all(e <= 1 for e in ue) if ue else le == len(pairs)
         rows.append((f"{s}: radfarm time / rpict time, 1 thread, worst setting", max(ratios),
                      "<= 0.7 at rpict's error", "-",
-                     f"{ours} <= rpict's at {le} of {len(pairs)} settings"))
+                     f"{ours} <= rpict's at {le} of {len(pairs)} settings",
+                     "met" if max(ratios) <= 0.7 and at_error else "missed"))
         worst = max(range(len(errs)), key=errs.__getitem__)
         rows.append((f"{s}: radfarm's error / rpict's, 1 thread, worst setting", errs[worst], "<= 1",
                      "-", f"{ours} against rpict's default (-u-, one fixed draw) at "
                      f"{pairs[worst][0]}"))
-        upairs = error_pairs(et, s, "single", "rpict -u+")
         if upairs:
-            ue = [num(o["mean_rel"]) / num(t["mean_rel"]) for _, o, t in upairs]
             worst = max(range(len(ue)), key=ue.__getitem__)
             rows.append((f"{s}: radfarm's error / rpict -u+'s, 1 thread, worst setting", ue[worst],
                          "<= 1", "-",
@@ -190,12 +194,27 @@ def headline(out, m):
     rows.append(("animation: frame-by-frame time / pool time", num(fbf["time_s"]) / num(pool["time_s"]),
                  "-", "2.58 (Mmack, 12 frames), 2.66 (Townhouse)",
                  f"rays {num(fbf['rays']) / num(pool['rays']):.2f}x"))
+    rows = [(*r[:5], r[5] if len(r) > 5 else verdict(r[1], r[2])) for r in rows]
     with open(os.path.join(out, "headline.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["figure", "measured", "target", "paper", "note"])
+        w.writerow(["figure", "measured", "target", "verdict", "paper", "note"])
         for r in rows:
-            w.writerow([r[0], f"{r[1]:.4f}", *r[2:]])
+            w.writerow([r[0], f"{r[1]:.4f}", r[2], r[5], r[3], r[4]])
     return rows
+
+
+def verdict(measured, target):
+    """`met` or `missed` for a target written `<= X`, `>= X`, `>= X%`, or
+    a bound in brackets (`within the noise (X)`: at most X); `-` where
+    there is no target. Nothing is rounded: 0.0104 misses `(0.0101)`."""
+    if target == "-":
+        return "-"
+    m = re.match(r"([<>]=)\s*([0-9.]+)", target) or re.search(r"\(()([0-9.]+)\)", target)
+    if not m:
+        raise ValueError(f"no rule for the target {target!r}")
+    bound = float(m.group(2))
+    ok = measured >= bound if m.group(1) == ">=" else measured <= bound
+    return "met" if ok else "missed"
 
 
 def simulated(out, name="simulate.txt"):
@@ -226,9 +245,14 @@ def write(out, md):
                    "its figures are not the ones to quote (see the full run).\n")
     doc.append("\n## Headline figures\n\n")
     heads = headline(out, m)
-    doc.append(table(["figure", "measured", "target", "paper", "note"], heads))
+    met = sum(h[5] == "met" for h in heads)
+    missed = sum(h[5] == "missed" for h in heads)
+    doc.append(f"Targets: {met} met, {missed} missed (a figure against its target as measured, "
+               "unrounded; `-` where there is none).\n\n")
+    doc.append(table(["figure", "measured", "target", "met?", "paper", "note"],
+                     [(h[0], h[1], h[2], h[5], h[3], h[4]) for h in heads]))
     for h in heads:
-        print(f"{h[0]}: {fmt(h[1])} (target {h[2]}; paper {h[3]}; {h[4]})")
+        print(f"{h[0]}: {fmt(h[1])} (target {h[2]}: {h[5]}; paper {h[3]}; {h[4]})")
 
     doc.append("\n## References\n\nConverged references, one per scene: "
                f"`{m['ref']}`, radfarm on every core as two halves (`--seed 1`, `--seed 2`) "
