@@ -14,27 +14,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// The directory of Radiance's programs, installed on first use; `None`
-/// (and a message) when `../shared` is not there.
-fn radiance_bin() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} is absent", tool.display());
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    let out = Command::new(&tool)
-        .arg(&dir)
-        .output()
-        .expect("run radiance-peer");
-    assert!(
-        out.status.success(),
-        "radiance-peer: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Some(dir.join("bin"))
-}
+#[path = "../../tests/common/peer.rs"]
+mod peer;
+use peer::radiance_bin;
 
 fn uniform(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
     rng.random_range(lo..hi)

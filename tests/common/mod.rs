@@ -9,6 +9,9 @@ use radfarm::scene::{load_files, LoadOptions};
 use radfarm::view::View;
 use std::path::{Path, PathBuf};
 
+mod peer;
+pub use peer::radiance_bin;
+
 /// The path of a file in the repository.
 pub fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
@@ -64,27 +67,4 @@ pub fn render_on(
     } else {
         render_frame_threads(&rays, &params, threads, &Default::default(), |_| {})
     }
-}
-
-/// The directory of Radiance's binaries from `../shared/tools/radiance-peer`
-/// (installed into `target/radiance` on first use), or `None` when
-/// `../shared` is absent (then the caller says it skips).
-pub fn radiance_bin() -> Option<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let tool = root.join("../shared/tools/radiance-peer");
-    if !tool.exists() {
-        eprintln!("skipped: {} is absent", tool.display());
-        return None;
-    }
-    let dir = root.join("target/radiance");
-    if !dir.join("bin/rpict").exists() {
-        let ok = std::process::Command::new("bash")
-            .arg(&tool)
-            .arg(&dir)
-            .status()
-            .map(|s| s.success())
-            .unwrap_or(false);
-        assert!(ok, "radiance-peer failed to install into {}", dir.display());
-    }
-    Some(dir.join("bin"))
 }
