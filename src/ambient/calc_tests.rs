@@ -1,6 +1,6 @@
 //! The shading entry point: cache reuse, `-av` and `-aw`, modifier lists.
 
-use super::tests_compute::tracer;
+use super::compute_tests::tracer;
 use super::*;
 use crate::color::Color;
 use crate::random::RandomKey;

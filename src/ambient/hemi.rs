@@ -407,8 +407,8 @@ pub(crate) fn sample_hemisphere(
 #[cfg(test)]
 mod tests {
     use super::{blur, sample_hemisphere, MINSDIST};
+    use crate::ambient::compute_tests::tracer;
     use crate::ambient::params::AmbientParams;
-    use crate::ambient::tests_compute::tracer;
     use crate::color::Color;
     use crate::random::RandomKey;
     use glam::DVec3;

@@ -104,8 +104,8 @@ pub enum AmbientError {
 }
 
 #[cfg(test)]
-mod tests_calc;
+mod calc_tests;
 #[cfg(test)]
-mod tests_compute;
+mod compute_tests;
 #[cfg(test)]
-mod tests_lookup;
+mod lookup_tests;

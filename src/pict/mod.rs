@@ -44,7 +44,7 @@ mod window;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
-mod tests_window;
+mod window_tests;
 
 pub use bars::{reconcile, render_bars, speculate_bars, BarsOutput, Reconciled, Speculation};
 pub use sample::{bigdiff, Memo};
