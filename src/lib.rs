@@ -13,6 +13,7 @@
 pub mod accel;
 pub mod ambient;
 pub mod bundle;
+pub mod cal;
 pub mod cli;
 pub mod color;
 pub mod costmap;
