@@ -13,7 +13,7 @@ use radfarm::ambient::{
 };
 use radfarm::color::Color;
 use radfarm::random::RandomKey;
-use radfarm::scene::{parse_str, LoadOptions, SceneDescription};
+use radfarm::scene::{parse_str, LoadOptions, PrimType, SceneDescription};
 use std::f64::consts::PI;
 use std::process::Command;
 
@@ -45,7 +45,7 @@ impl AmbientTracer for GlowTracer<'_> {
         };
         let prim = &self.scene.primitives[self.geometry.surfaces[hit.surface as usize].prim];
         let m = &self.scene.primitives[prim.modifier.expect("has a material")];
-        let l = if m.ptype == "glow" {
+        let l = if m.ptype == PrimType::Glow {
             Color::new(m.rargs[0], m.rargs[1], m.rargs[2])
         } else {
             Color::ZERO

@@ -9,7 +9,7 @@ mod common;
 use radfarm::bundle::{load_unpacked, sha256_hex, Bundle, BundleError, MAIN_SCENE};
 use radfarm::material::RenderOptions;
 use radfarm::render::Renderer;
-use radfarm::scene::{Primitive, SceneDescription, Span};
+use radfarm::scene::{PrimType, Primitive, SceneDescription, Span};
 use serde::Serialize;
 use serde_bytes::ByteBuf;
 use std::collections::BTreeMap;
@@ -109,7 +109,7 @@ fn conference_room_round_trip_renders_the_same() {
     );
     let loaded = load_unpacked(&main).unwrap();
     let same = |p: &Primitive| {
-        let (m, t, n) = (p.modifier, p.ptype.clone(), p.name.clone());
+        let (m, t, n) = (p.modifier, p.ptype, p.name.clone());
         (m, t, n, p.sargs.clone(), p.iargs.clone(), p.rargs.clone())
     };
     let shipped_prims: Vec<_> = loaded.scene.primitives.iter().map(same).collect();
@@ -315,19 +315,14 @@ fn a_worker_runs_no_inline_command() {
 }
 
 fn prim(ptype: &str, name: &str, sargs: &[&str], rargs: &[f64]) -> Primitive {
-    Primitive {
-        modifier: None,
-        ptype: ptype.to_string(),
-        name: name.to_string(),
-        sargs: sargs.iter().map(|s| s.to_string()).collect(),
-        iargs: Vec::new(),
-        rargs: rargs.to_vec(),
-        span: Span {
-            file: Arc::from("room.rad"),
-            line: 3,
-            col: 1,
-        },
-    }
+    let ptype = PrimType::from_name(ptype).unwrap();
+    let sargs = sargs.iter().map(|s| s.to_string()).collect();
+    let span = Span {
+        file: Arc::from("room.rad"),
+        line: 3,
+        col: 1,
+    };
+    Primitive::new(None, ptype, name, sargs, vec![], rargs.to_vec(), span).unwrap()
 }
 
 #[test]

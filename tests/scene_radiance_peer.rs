@@ -64,7 +64,7 @@ fn compare(ours: &SceneDescription, theirs: &SceneDescription, command: &str) {
             && a.rargs
                 .iter()
                 .zip(&b.rargs)
-                .all(|(x, y)| close(*x, *y, &a.ptype));
+                .all(|(x, y)| close(*x, *y, a.ptype.name()));
         assert!(
             same,
             "{command}: {}: ours {:?} Radiance {:?}",

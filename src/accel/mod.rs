@@ -57,8 +57,8 @@ impl Geometry {
         let mut surfaces = Vec::new();
         let mut sources = Vec::new();
         for (prim, p) in scene.primitives.iter().enumerate() {
-            if p.ptype == "source" {
-                sources.push(DistantSource::from_primitive(p, prim)?);
+            if let Some(source) = DistantSource::from_primitive(p, prim) {
+                sources.push(source);
             } else if let Some(object) = Object::from_primitive(p)? {
                 surfaces.push(Surface { object, prim });
             }

@@ -3,7 +3,7 @@
 
 use super::bvh::{outward, Bvh};
 use super::{Geometry, Hit, Surface};
-use crate::object::testutil::{object, prim};
+use crate::object::testutil::{object, prim, try_prim};
 use crate::object::{DistantSource, Object};
 use crate::raytrace::Ray;
 use crate::scene::SceneDescription;
@@ -49,7 +49,8 @@ pub(super) fn random_object(rng: &mut Pcg64, c: DVec3, s: f64) -> Object {
                 }
                 args.extend(p.to_array());
             }
-            Object::from_primitive(&prim("polygon", "p", &args))
+            try_prim("polygon", "p", &args)
+                .and_then(|p| Object::from_primitive(&p))
                 .ok()
                 .flatten()
                 .unwrap_or_else(|| object("sphere", &[c.x, c.y, c.z, r]))
@@ -322,14 +323,14 @@ fn distant_sources_and_build() {
         .unwrap();
     assert_eq!(surface, 1);
     assert!((t - (2.0 - h)).abs() < 1e-12);
-    let bad = SceneDescription {
-        primitives: vec![p("ring", &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])],
-    };
+    // A bad surface is refused when it is read, before any geometry.
+    let bad = try_prim("ring", "n", &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
     assert_eq!(
-        Geometry::build(&bad).unwrap_err().to_string(),
-        "test.rad:7:1: degenerate ring \"n\": zero normal"
+        bad.unwrap_err().to_string(),
+        "test.rad:7:1: degenerate ring \"n\": zero normal vector"
     );
-    let _ = DistantSource::from_primitive(&scene.primitives[1], 1).unwrap();
+    assert!(DistantSource::from_primitive(&scene.primitives[1], 1).is_some());
+    assert!(DistantSource::from_primitive(&scene.primitives[2], 2).is_none());
 }
 
 #[test]

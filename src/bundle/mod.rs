@@ -103,13 +103,13 @@ impl Bundle {
     pub fn from_description(scene: &SceneDescription, base: &Path) -> Result<Bundle, BundleError> {
         let mut files: BTreeMap<String, Vec<u8>> = BTreeMap::new();
         for p in &scene.primitives {
-            for name in named_files(&p.ptype, &p.sargs) {
+            for name in named_files(p.ptype.name(), &p.sargs) {
                 if files.contains_key(name) {
                     continue;
                 }
                 check_path(name).map_err(|problem| BundleError::DataFilePath {
                     span: p.span.clone(),
-                    ptype: p.ptype.clone(),
+                    ptype: p.ptype.to_string(),
                     name: p.name.clone(),
                     path: name.to_string(),
                     problem,
@@ -117,7 +117,7 @@ impl Bundle {
                 let bytes = std::fs::read(base.join(name)).map_err(|source| {
                     BundleError::DataFileUnreadable {
                         span: p.span.clone(),
-                        ptype: p.ptype.clone(),
+                        ptype: p.ptype.to_string(),
                         name: p.name.clone(),
                         path: name.to_string(),
                         source,

@@ -2,30 +2,41 @@
 
 use super::testtracer::{prim, Shape, TestTracer};
 use super::*;
-use crate::scene::SceneDescription;
+use crate::scene::{PrimType, Primitive, SceneDescription, Span};
 use crate::source::SourceSet;
 
+/// The error reading (counts) or building (values, names) a material gives.
 fn err(ptype: &str, sargs: &[&str], rargs: &[f64]) -> String {
-    let mut s = SceneDescription::default();
-    let i = prim(&mut s, None, ptype, "x", sargs, rargs);
-    Material::from_primitive(&s, i).unwrap_err().to_string()
+    let t = PrimType::from_name(ptype).expect("a Radiance type");
+    let sargs = sargs.iter().map(|s| s.to_string()).collect();
+    let span = Span {
+        file: "test.rad".into(),
+        line: 1,
+        col: 1,
+    };
+    let p = match Primitive::new(None, t, "x", sargs, vec![], rargs.to_vec(), span) {
+        Ok(p) => p,
+        Err(e) => return e.to_string(),
+    };
+    let s = SceneDescription {
+        primitives: vec![p],
+    };
+    Material::from_primitive(&s, 0).unwrap_err().to_string()
 }
 
 #[test]
 fn bad_arguments_exact_text() {
     assert_eq!(
         err("plastic", &[], &[1.0, 1.0, 1.0, 0.0]),
-        "test.rad:1:1: bad arguments for plastic \"x\": expected 5 real arguments \
-         (red green blue specularity roughness), got 4"
+        "test.rad:1:1: wrong number of reals for plastic \"x\": found 4, expected 5"
     );
     assert_eq!(
         err("glass", &[], &[1.0, 1.0]),
-        "test.rad:1:1: bad arguments for glass \"x\": expected 3 or 4 real arguments \
-         (red green blue [refractive_index]), got 2"
+        "test.rad:1:1: wrong number of reals for glass \"x\": found 2, expected 3 or 4"
     );
     assert_eq!(
         err("metal", &["a"], &[1.0; 5]),
-        "test.rad:1:1: bad arguments for metal \"x\": expected 0 string arguments, got 1"
+        "test.rad:1:1: wrong number of strings for metal \"x\": found 1, expected 0"
     );
     assert_eq!(
         err("trans", &[], &[0.5, 0.5, 0.5, 0.0, 0.0, 1.5, 0.0]),
@@ -41,7 +52,7 @@ fn bad_arguments_exact_text() {
     );
     assert_eq!(
         err("antimatter", &[], &[]),
-        "test.rad:1:1: bad arguments for antimatter \"x\": expected at least 1 string arguments, got 0"
+        "test.rad:1:1: wrong number of strings for antimatter \"x\": found 0, expected at least 1"
     );
 }
 
@@ -96,7 +107,8 @@ fn parses_layouts_and_resolves_names() {
             shade_with: None
         })
     );
-    let poly = prim(&mut s, Some(i), "polygon", "w", &[], &[0.0; 9]);
+    let tri = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    let poly = prim(&mut s, Some(i), "polygon", "w", &[], &tri);
     assert_eq!(t.material_of(&s, poly), Some(i));
 }
 

@@ -165,18 +165,15 @@ pub fn prim(
     rargs: &[f64],
 ) -> PrimIndex {
     let line = scene.primitives.len() as u32 + 1;
-    scene.primitives.push(crate::scene::Primitive {
-        modifier,
-        ptype: ptype.into(),
-        name: name.into(),
-        sargs: sargs.iter().map(|s| s.to_string()).collect(),
-        iargs: vec![],
-        rargs: rargs.to_vec(),
-        span: crate::scene::Span {
-            file: "test.rad".into(),
-            line,
-            col: 1,
-        },
-    });
+    let ptype = crate::scene::PrimType::from_name(ptype).expect("a Radiance type");
+    let sargs = sargs.iter().map(|s| s.to_string()).collect();
+    let span = crate::scene::Span {
+        file: "test.rad".into(),
+        line,
+        col: 1,
+    };
+    let p =
+        crate::scene::Primitive::new(modifier, ptype, name, sargs, vec![], rargs.to_vec(), span);
+    scene.primitives.push(p.expect("valid test primitive"));
     line as usize - 1
 }

@@ -6,9 +6,8 @@
 //! towards it. The intersection is solved in world space, relative to the
 //! first end point, so it keeps its precision far from the origin.
 
-use super::{degenerate, disc_extent, mag, quadratic, real_args, vec_at, REL_EPS};
+use super::{disc_extent, mag, quadratic, REL_EPS};
 use crate::raytrace::Ray;
-use crate::scene::{Primitive, SceneError};
 use glam::DVec3;
 
 /// A truncated cone (a cylinder when both radii are equal).
@@ -33,35 +32,22 @@ pub struct Cone {
 }
 
 impl Cone {
-    /// Builds a cone, cup, cylinder or tube from its arguments.
-    pub fn from_primitive(p: &Primitive) -> Result<Cone, SceneError> {
-        let cylinder = matches!(p.ptype.as_str(), "cylinder" | "tube");
-        let a = real_args(p, if cylinder { 7 } else { 8 })?;
-        let (r0, r1) = if cylinder { (a[6], a[6]) } else { (a[6], a[7]) };
-        for r in [r0, r1] {
-            if r < 0.0 {
-                return Err(degenerate(p, format!("negative radius {r}")));
-            }
-        }
-        if r0 == 0.0 && r1 == 0.0 {
-            return Err(degenerate(p, "zero radius"));
-        }
-        let (p0, p1) = (vec_at(a, 0), vec_at(a, 3));
+    /// A cone, cup, cylinder or tube from end points `p0`, `p1` and radii
+    /// `r0`, `r1` there (equal for a cylinder or tube), as checked when read:
+    /// radii not negative and not both zero, end points apart.
+    pub fn new(p0: DVec3, p1: DVec3, r0: f64, r1: f64, inward: bool) -> Cone {
         let d = p1 - p0;
         let length = d.length();
-        if length.is_nan() || length <= REL_EPS * (mag(p0) + mag(p1)) {
-            return Err(degenerate(p, "end points coincide"));
-        }
-        Ok(Cone {
+        Cone {
             p0,
             axis: d / length,
             length,
             r0,
             r1,
-            inward: matches!(p.ptype.as_str(), "cup" | "tube"),
+            inward,
             slope: (r1 - r0) / length,
             side: (length * length + (r1 - r0) * (r1 - r0)).sqrt(),
-        })
+        }
     }
 
     /// Bounds: the union of the boxes of the two rim circles.

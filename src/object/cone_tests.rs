@@ -157,14 +157,14 @@ fn bad_input() {
     );
     assert_eq!(
         error_text("cone", &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]),
-        "test.rad:7:1: degenerate cone \"x\": zero radius"
+        "test.rad:7:1: degenerate cone \"x\": both radii are zero"
     );
     assert_eq!(
         error_text("cup", &[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0]),
-        "test.rad:7:1: degenerate cup \"x\": end points coincide"
+        "test.rad:7:1: degenerate cup \"x\": both ends of the axis are the same point"
     );
     assert_eq!(
         error_text("cone", &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0]),
-        "test.rad:7:1: bad arguments for cone \"x\": expected 8 real arguments, got 7"
+        "test.rad:7:1: wrong number of reals for cone \"x\": found 7, expected 8"
     );
 }

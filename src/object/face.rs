@@ -12,7 +12,7 @@
 //! relative to the coordinates, so it grows far from 0), and nearly
 //! parallel rays are not rejected by an absolute FTINY on the cosine.
 
-use super::{bad_arguments, degenerate, finite_args, mag, vec_at, REL_EPS};
+use super::{mag, REL_EPS};
 use crate::raytrace::Ray;
 use crate::scene::{Primitive, SceneError};
 use glam::{DVec2, DVec3};
@@ -53,22 +53,11 @@ fn freleq(a: f64, b: f64) -> bool {
 }
 
 impl Face {
-    /// Builds a polygon from its 3n real arguments.
-    pub fn from_primitive(p: &Primitive) -> Result<Face, SceneError> {
-        let args = finite_args(p)?;
-        if args.len() % 3 != 0 {
-            return Err(bad_arguments(
-                p,
-                format!("expected 3 real arguments per vertex, got {}", args.len()),
-            ));
-        }
-        let mut verts: Vec<DVec3> = (0..args.len() / 3).map(|i| vec_at(args, 3 * i)).collect();
-        if verts.len() < 3 {
-            return Err(degenerate(
-                p,
-                format!("{} vertices, a polygon needs at least 3", verts.len()),
-            ));
-        }
+    /// Builds polygon `p` from its decoded vertices (at least three, as
+    /// checked when read). The plane is computed here, so a polygon whose
+    /// normal cannot be computed from them is still "zero area".
+    pub fn new(p: &Primitive, verts: &[DVec3]) -> Result<Face, SceneError> {
+        let mut verts = verts.to_vec();
         let (lo, hi) = verts
             .iter()
             .fold((verts[0], verts[0]), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
@@ -84,7 +73,7 @@ impl Face {
         }
         let twice_area = sum.length();
         if twice_area.is_nan() || twice_area <= 1e-12 * size * size {
-            return Err(degenerate(p, "zero area"));
+            return Err(SceneError::degenerate(p, "zero area"));
         }
         let normal = sum / twice_area;
         let offset = verts.iter().map(|v| normal.dot(*v)).sum::<f64>() / verts.len() as f64;

@@ -233,11 +233,11 @@ fn closing_vertex_dropped() {
 fn bad_input() {
     assert_eq!(
         error_text("polygon", &flat(&SQUARE[..2])),
-        "test.rad:7:1: degenerate polygon \"x\": 2 vertices, a polygon needs at least 3"
+        "test.rad:7:1: degenerate polygon \"x\": 2 vertices, at least 3 needed"
     );
     assert_eq!(
         error_text("polygon", &[0.0; 10]),
-        "test.rad:7:1: bad arguments for polygon \"x\": expected 3 real arguments per vertex, got 10"
+        "test.rad:7:1: wrong number of reals for polygon \"x\": found 10, expected a multiple of 3"
     );
     let line = [
         [1e6, 0.0, 0.0],

@@ -2,9 +2,9 @@
 //! and the distant `source` (Radiance's o_face.c, face.c, sphere.c,
 //! o_cone.c, cone.c and the source part of srcsupp.c).
 //!
-//! Every surface is built once from its [`Primitive`] (all checking and
-//! precomputation happens there, so bad input is a [`SceneError`], never a
-//! panic), then intersected in f64. Self-hits are avoided without any
+//! Every surface is built once from its [`Primitive`]'s decoded arguments
+//! ([`SurfaceArgs`], checked when the scene was read, so bad input is a
+//! [`SceneError`], never a panic), then intersected in f64. Self-hits are avoided without any
 //! absolute epsilon (DESIGN.md section 2): the caller says whether the ray
 //! starts on the surface (`leaving`), a planar surface being left is never
 //! hit again, a curved one only at its far side, and the only tolerance is
@@ -23,7 +23,7 @@ pub use source::DistantSource;
 pub use sphere::Sphere;
 
 use crate::raytrace::Ray;
-use crate::scene::{Primitive, SceneError, SceneErrorKind};
+use crate::scene::{PrimType, Primitive, SceneError, SurfaceArgs};
 use glam::DVec3;
 
 /// Relative tolerance of the intersection routines: a distance smaller than
@@ -45,16 +45,28 @@ pub enum Object {
 }
 
 impl Object {
-    /// Builds the surface a primitive describes. `Ok(None)` for types that
-    /// are not surfaces (materials, ...) and for `source`, which is a
+    /// Builds the surface a primitive describes, from its decoded
+    /// arguments ([`Primitive::surface`]). `Ok(None)` for types that are not
+    /// surfaces (materials, ...) and for `source`, which is a
     /// [`DistantSource`] and not in the BVH.
     pub fn from_primitive(p: &Primitive) -> Result<Option<Object>, SceneError> {
-        let object = match p.ptype.as_str() {
-            "polygon" => Object::Face(Face::from_primitive(p)?),
-            "sphere" | "bubble" => Object::Sphere(Sphere::from_primitive(p)?),
-            "cone" | "cup" | "cylinder" | "tube" => Object::Cone(Cone::from_primitive(p)?),
-            "ring" => Object::Ring(Ring::from_primitive(p)?),
-            _ => return Ok(None),
+        let object = match p.surface() {
+            Some(SurfaceArgs::Polygon { verts }) => Object::Face(Face::new(p, verts)?),
+            Some(&SurfaceArgs::Sphere { center, radius }) => {
+                let inward = p.ptype == PrimType::Bubble;
+                Object::Sphere(Sphere::new(center, radius, inward))
+            }
+            Some(&SurfaceArgs::Cone { p0, p1, r0, r1 }) => {
+                let inward = matches!(p.ptype, PrimType::Cup | PrimType::Tube);
+                Object::Cone(Cone::new(p0, p1, r0, r1, inward))
+            }
+            Some(&SurfaceArgs::Ring {
+                center,
+                normal,
+                r0,
+                r1,
+            }) => Object::Ring(Ring::new(center, normal, r0, r1)),
+            Some(SurfaceArgs::Source { .. }) | None => return Ok(None),
         };
         Ok(Some(object))
     }
@@ -96,58 +108,6 @@ impl Object {
     }
 }
 
-/// The real arguments of `p`, checked to be exactly `n` finite numbers.
-pub(crate) fn real_args(p: &Primitive, n: usize) -> Result<&[f64], SceneError> {
-    if p.rargs.len() != n {
-        return Err(bad_arguments(
-            p,
-            format!("expected {n} real arguments, got {}", p.rargs.len()),
-        ));
-    }
-    finite_args(p)
-}
-
-/// The real arguments of `p`, checked to be finite.
-pub(crate) fn finite_args(p: &Primitive) -> Result<&[f64], SceneError> {
-    match p.rargs.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(bad_arguments(
-            p,
-            format!("real argument {} is not a finite number", i + 1),
-        )),
-        None => Ok(&p.rargs),
-    }
-}
-
-/// A [`SceneErrorKind::Degenerate`] error for `p`.
-pub(crate) fn degenerate(p: &Primitive, reason: impl Into<String>) -> SceneError {
-    SceneError::new(
-        p.span.clone(),
-        SceneErrorKind::Degenerate {
-            ptype: p.ptype.clone(),
-            name: p.name.clone(),
-            reason: reason.into(),
-        },
-    )
-}
-
-/// A [`SceneErrorKind::BadArguments`] error for `p`.
-pub(crate) fn bad_arguments(p: &Primitive, reason: impl Into<String>) -> SceneError {
-    SceneError::new(
-        p.span.clone(),
-        SceneErrorKind::BadArguments {
-            ptype: p.ptype.clone(),
-            name: p.name.clone(),
-            reason: reason.into(),
-        },
-    )
-}
-
-/// The vector of arguments `i..i+3`.
-#[inline]
-pub(crate) fn vec_at(a: &[f64], i: usize) -> DVec3 {
-    DVec3::new(a[i], a[i + 1], a[i + 2])
-}
-
 /// The largest absolute coordinate of `v`: the scale rounding works at.
 #[inline]
 pub(crate) fn mag(v: DVec3) -> f64 {
@@ -187,30 +147,31 @@ pub(crate) fn quadratic(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
 #[cfg(test)]
 pub(crate) mod testutil {
     use crate::raytrace::Ray;
-    use crate::scene::{Primitive, Span};
+    use crate::scene::{PrimType, Primitive, SceneError, Span};
     use glam::DVec3;
 
     /// A primitive of type `ptype` named `name` with real arguments `rargs`,
-    /// as if read from `test.rad` line 7.
-    pub fn prim(ptype: &str, name: &str, rargs: &[f64]) -> Primitive {
-        Primitive {
-            modifier: None,
-            ptype: ptype.to_string(),
-            name: name.to_string(),
-            sargs: Vec::new(),
-            iargs: Vec::new(),
-            rargs: rargs.to_vec(),
-            span: Span {
-                file: "test.rad".into(),
-                line: 7,
-                col: 1,
-            },
-        }
+    /// as if read from `test.rad` line 7, or the error decoding it gives.
+    pub fn try_prim(ptype: &str, name: &str, rargs: &[f64]) -> Result<Primitive, SceneError> {
+        let t = PrimType::from_name(ptype).expect("a Radiance type");
+        let span = Span {
+            file: "test.rad".into(),
+            line: 7,
+            col: 1,
+        };
+        Primitive::new(None, t, name, vec![], vec![], rargs.to_vec(), span)
     }
 
-    /// The error text building `ptype` with `rargs` gives.
+    /// [`try_prim`] for arguments that must be valid.
+    pub fn prim(ptype: &str, name: &str, rargs: &[f64]) -> Primitive {
+        try_prim(ptype, name, rargs).expect("valid primitive")
+    }
+
+    /// The error text reading and building `ptype` with `rargs` gives.
     pub fn error_text(ptype: &str, rargs: &[f64]) -> String {
-        match crate::object::Object::from_primitive(&prim(ptype, "x", rargs)) {
+        let built =
+            try_prim(ptype, "x", rargs).and_then(|p| crate::object::Object::from_primitive(&p));
+        match built {
             Ok(o) => panic!("expected an error for {ptype} {rargs:?}, got {o:?}"),
             Err(e) => e.to_string(),
         }

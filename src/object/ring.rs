@@ -4,9 +4,8 @@
 //! side), inner and outer radius; the inner radius may be 0 (a disc), and
 //! the radii may come in either order, as in Radiance.
 
-use super::{degenerate, disc_extent, mag, real_args, vec_at, REL_EPS};
+use super::{disc_extent, mag, REL_EPS};
 use crate::raytrace::Ray;
-use crate::scene::{Primitive, SceneError};
 use glam::DVec3;
 
 /// A ring (annulus) or disc.
@@ -22,25 +21,16 @@ pub struct Ring {
 }
 
 impl Ring {
-    /// Builds a ring from `cx cy cz nx ny nz r0 r1`.
-    pub fn from_primitive(p: &Primitive) -> Result<Ring, SceneError> {
-        let a = real_args(p, 8)?;
-        let (r0, r1) = (a[6].min(a[7]), a[6].max(a[7]));
-        if r0 < 0.0 {
-            return Err(degenerate(p, format!("negative radius {r0}")));
+    /// A ring from `cx cy cz nx ny nz ra rb` as read and checked: the
+    /// normal can be made a unit vector, the radii (in either order) are
+    /// not negative and differ.
+    pub fn new(center: DVec3, normal: DVec3, ra: f64, rb: f64) -> Ring {
+        Ring {
+            center,
+            normal: normal.normalize(),
+            r0: ra.min(rb),
+            r1: ra.max(rb),
         }
-        if r0 == r1 {
-            return Err(degenerate(p, "inner and outer radius are equal"));
-        }
-        let normal = vec_at(a, 3)
-            .try_normalize()
-            .ok_or_else(|| degenerate(p, "zero normal"))?;
-        Ok(Ring {
-            center: vec_at(a, 0),
-            normal,
-            r0,
-            r1,
-        })
     }
 
     /// Bounds of the outer circle.
@@ -143,7 +133,7 @@ mod tests {
     fn bad_input() {
         assert_eq!(
             error_text("ring", &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
-            "test.rad:7:1: degenerate ring \"x\": zero normal"
+            "test.rad:7:1: degenerate ring \"x\": zero normal vector"
         );
         assert_eq!(
             error_text("ring", &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0]),

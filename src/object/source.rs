@@ -8,8 +8,7 @@
 //! is a hemisphere (a sky) and for 360 the whole sphere; the same test is
 //! used here, so larger angles behave exactly as they do in Radiance.
 
-use super::{degenerate, real_args, vec_at};
-use crate::scene::{PrimIndex, Primitive, SceneError};
+use crate::scene::{PrimIndex, Primitive, SurfaceArgs};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -27,19 +26,17 @@ pub struct DistantSource {
 }
 
 impl DistantSource {
-    /// Builds the distant source of primitive number `prim`.
-    pub fn from_primitive(p: &Primitive, prim: PrimIndex) -> Result<DistantSource, SceneError> {
-        let a = real_args(p, 4)?;
-        let dir = vec_at(a, 0)
-            .try_normalize()
-            .ok_or_else(|| degenerate(p, "zero direction"))?;
-        let half_angle = a[3].to_radians() / 2.0;
-        if half_angle <= 0.0 {
-            return Err(degenerate(p, format!("angle {} is not positive", a[3])));
-        }
-        Ok(DistantSource {
+    /// The distant source of primitive number `prim`, from its decoded
+    /// arguments (direction and angle checked when read); `None` if `p` is
+    /// not a `source`.
+    pub fn from_primitive(p: &Primitive, prim: PrimIndex) -> Option<DistantSource> {
+        let &SurfaceArgs::Source { dir, angle } = p.surface()? else {
+            return None;
+        };
+        let half_angle = angle.to_radians() / 2.0;
+        Some(DistantSource {
             prim,
-            dir,
+            dir: dir.normalize(),
             half_angle,
             solid_angle: 2.0 * PI * (1.0 - half_angle.cos()),
         })
@@ -54,12 +51,12 @@ impl DistantSource {
 
 #[cfg(test)]
 mod tests {
-    use super::super::testutil::prim;
+    use super::super::testutil::{prim, try_prim};
     use super::DistantSource;
     use glam::DVec3;
 
     fn source(args: &[f64]) -> DistantSource {
-        DistantSource::from_primitive(&prim("source", "sun", args), 3).unwrap()
+        DistantSource::from_primitive(&prim("source", "sun", args), 3).expect("a source")
     }
 
     #[test]
@@ -92,22 +89,29 @@ mod tests {
 
     #[test]
     fn bad_input() {
-        let err = |args: &[f64]| {
-            DistantSource::from_primitive(&prim("source", "sun", args), 0)
-                .unwrap_err()
-                .to_string()
-        };
+        let err = |args: &[f64]| try_prim("source", "sun", args).unwrap_err().to_string();
         assert_eq!(
             err(&[0.0, 0.0, 0.0, 0.5]),
-            "test.rad:7:1: degenerate source \"sun\": zero direction"
+            "test.rad:7:1: degenerate source \"sun\": zero direction vector"
         );
         assert_eq!(
             err(&[0.0, 0.0, 1.0, 0.0]),
-            "test.rad:7:1: degenerate source \"sun\": angle 0 is not positive"
+            "test.rad:7:1: degenerate source \"sun\": zero angle"
+        );
+        assert_eq!(
+            err(&[0.0, 0.0, 1.0, 5e-324]),
+            "test.rad:7:1: degenerate source \"sun\": zero angle"
+        );
+        assert_eq!(
+            err(&[0.0, 0.0, 1.0, -1.0]),
+            "test.rad:7:1: degenerate source \"sun\": negative angle -1"
         );
         assert_eq!(
             err(&[0.0, 0.0, 1.0]),
-            "test.rad:7:1: bad arguments for source \"sun\": expected 4 real arguments, got 3"
+            "test.rad:7:1: wrong number of reals for source \"sun\": found 3, expected 4"
+        );
+        assert!(
+            DistantSource::from_primitive(&prim("sphere", "s", &[0.0, 0.0, 0.0, 1.0]), 0).is_none()
         );
     }
 }

@@ -3,9 +3,8 @@
 //! Arguments `cx cy cz r`. A sphere's normal points out, a bubble's in; the
 //! intersection is the same.
 
-use super::{degenerate, mag, real_args, vec_at, REL_EPS};
+use super::{mag, REL_EPS};
 use crate::raytrace::Ray;
-use crate::scene::{Primitive, SceneError};
 use glam::DVec3;
 
 /// A sphere (`inward == false`) or bubble (`inward == true`).
@@ -18,21 +17,13 @@ pub struct Sphere {
 }
 
 impl Sphere {
-    /// Builds a sphere or bubble from `cx cy cz r`.
-    pub fn from_primitive(p: &Primitive) -> Result<Sphere, SceneError> {
-        let a = real_args(p, 4)?;
-        let radius = a[3];
-        if radius == 0.0 {
-            return Err(degenerate(p, "zero radius"));
-        }
-        if radius < 0.0 {
-            return Err(degenerate(p, format!("negative radius {radius}")));
-        }
-        Ok(Sphere {
-            center: vec_at(a, 0),
+    /// A sphere or bubble of a positive `radius` (checked when read).
+    pub fn new(center: DVec3, radius: f64, inward: bool) -> Sphere {
+        Sphere {
+            center,
             radius,
-            inward: p.ptype == "bubble",
-        })
+            inward,
+        }
     }
 
     /// Bounds: the cube around the sphere.
@@ -188,7 +179,7 @@ mod tests {
         );
         assert_eq!(
             error_text("sphere", &[0.0, 0.0, 1.0]),
-            "test.rad:7:1: bad arguments for sphere \"x\": expected 4 real arguments, got 3"
+            "test.rad:7:1: wrong number of reals for sphere \"x\": found 3, expected 4"
         );
         assert_eq!(
             error_text("sphere", &[0.0, f64::NAN, 1.0, 1.0]),

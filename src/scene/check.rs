@@ -1,82 +1,64 @@
-//! Load-time checks of surface geometry (what Radiance's face.c and cone.c
-//! complain about when they set up a surface): a polygon needs three
-//! vertices and some area; spheres, cylinders and rings need sensible radii;
-//! cones and cylinders an axis; rings and sources a direction.
+//! Load-time checks of surface geometry, on the decoded arguments (what
+//! Radiance's face.c, cone.c and srcsupp.c complain about when they set up
+//! a surface): a polygon needs three vertices and some area; spheres,
+//! cylinders and rings sensible radii; cones and cylinders an axis; rings
+//! and sources a direction. Each mistake has one message text.
 
-use super::{Primitive, SceneError, SceneErrorKind as K};
+use super::args::SurfaceArgs;
+use super::{PrimType, Primitive, SceneError};
+use glam::DVec3;
 
-/// Check a surface's geometry. Errors are [`K::Degenerate`], or
-/// [`K::BadArguments`] when the real arguments do not fit the type at all;
-/// types that are not surfaces pass.
-pub fn check_geometry(p: &Primitive) -> Result<(), SceneError> {
-    let r = &p.rargs;
-    let need = |n: usize| {
-        if r.len() == n {
-            Ok(())
-        } else {
-            Err(bad(p, format!("expected {n} reals, found {}", r.len())))
-        }
-    };
-    match p.ptype.as_str() {
-        "polygon" => polygon(p),
-        "sphere" | "bubble" => {
-            need(4)?;
-            positive(p, r[3], "radius")
-        }
-        "cylinder" | "tube" => {
-            need(7)?;
-            positive(p, r[6], "radius")?;
-            axis(p, &r[0..3], &r[3..6])
-        }
-        "cone" | "cup" => {
-            need(8)?;
-            if r[6] < 0.0 || r[7] < 0.0 {
-                return Err(degenerate(p, "negative radius".into()));
+/// Relative tolerance for two end points to be one point: the intersection
+/// routines' `object::REL_EPS`, so no cone the tracer cannot solve passes.
+const COINCIDENT: f64 = 1e-13;
+
+/// Check a surface's decoded geometry; errors are
+/// [`super::SceneErrorKind::Degenerate`].
+pub fn geometry(p: &Primitive, s: &SurfaceArgs) -> Result<(), SceneError> {
+    match s {
+        SurfaceArgs::Polygon { verts } => polygon(p, verts),
+        SurfaceArgs::Sphere { radius, .. } => positive(p, *radius, "radius"),
+        SurfaceArgs::Cone { p0, p1, r0, r1 } => {
+            if matches!(p.ptype, PrimType::Cylinder | PrimType::Tube) {
+                positive(p, *r0, "radius")?;
+            } else {
+                for r in [*r0, *r1] {
+                    if r < 0.0 {
+                        return Err(degenerate(p, format!("negative radius {r}")));
+                    }
+                }
+                if *r0 == 0.0 && *r1 == 0.0 {
+                    return Err(degenerate(p, "both radii are zero".into()));
+                }
             }
-            if r[6] == 0.0 && r[7] == 0.0 {
-                return Err(degenerate(p, "both radii are zero".into()));
-            }
-            axis(p, &r[0..3], &r[3..6])
+            axis(p, *p0, *p1)
         }
-        "ring" => {
-            need(8)?;
-            if r[6] < 0.0 || r[7] < 0.0 {
-                return Err(degenerate(p, "negative radius".into()));
+        SurfaceArgs::Ring { normal, r0, r1, .. } => {
+            let inner = r0.min(*r1);
+            if inner < 0.0 {
+                return Err(degenerate(p, format!("negative radius {inner}")));
             }
-            if r[6] == r[7] {
+            if r0 == r1 {
                 return Err(degenerate(p, "inner and outer radius are equal".into()));
             }
-            direction(p, &r[3..6], "normal")
+            direction(p, *normal, "normal")
         }
-        "source" => {
-            need(4)?;
-            direction(p, &r[0..3], "direction")?;
-            positive(p, r[3], "angle")
+        SurfaceArgs::Source { dir, angle } => {
+            direction(p, *dir, "direction")?;
+            if *angle < 0.0 {
+                return Err(degenerate(p, format!("negative angle {angle}")));
+            }
+            // A positive angle too small for its half in radians is zero.
+            if angle.to_radians() / 2.0 <= 0.0 {
+                return Err(degenerate(p, "zero angle".into()));
+            }
+            Ok(())
         }
-        _ => Ok(()),
     }
 }
 
 fn degenerate(p: &Primitive, reason: String) -> SceneError {
-    SceneError::new(
-        p.span.clone(),
-        K::Degenerate {
-            ptype: p.ptype.clone(),
-            name: p.name.clone(),
-            reason,
-        },
-    )
-}
-
-fn bad(p: &Primitive, reason: String) -> SceneError {
-    SceneError::new(
-        p.span.clone(),
-        K::BadArguments {
-            ptype: p.ptype.clone(),
-            name: p.name.clone(),
-            reason,
-        },
-    )
+    SceneError::degenerate(p, reason)
 }
 
 fn positive(p: &Primitive, v: f64, what: &str) -> Result<(), SceneError> {
@@ -89,15 +71,20 @@ fn positive(p: &Primitive, v: f64, what: &str) -> Result<(), SceneError> {
     }
 }
 
-fn direction(p: &Primitive, v: &[f64], what: &str) -> Result<(), SceneError> {
-    if v.iter().all(|c| *c == 0.0) {
+/// A vector that cannot be made a unit vector (zero, or so small that its
+/// length underflows).
+fn direction(p: &Primitive, v: DVec3, what: &str) -> Result<(), SceneError> {
+    if v.try_normalize().is_none() {
         return Err(degenerate(p, format!("zero {what} vector")));
     }
     Ok(())
 }
 
-fn axis(p: &Primitive, p0: &[f64], p1: &[f64]) -> Result<(), SceneError> {
-    if p0 == p1 {
+/// End points that coincide, relative to their size.
+fn axis(p: &Primitive, p0: DVec3, p1: DVec3) -> Result<(), SceneError> {
+    let mag = |v: DVec3| v.abs().max_element();
+    let length = (p1 - p0).length();
+    if length.is_nan() || length <= COINCIDENT * (mag(p0) + mag(p1)) {
         return Err(degenerate(
             p,
             "both ends of the axis are the same point".into(),
@@ -107,27 +94,19 @@ fn axis(p: &Primitive, p0: &[f64], p1: &[f64]) -> Result<(), SceneError> {
 }
 
 /// Fewer than three vertices, or (relative to its size) no area.
-fn polygon(p: &Primitive) -> Result<(), SceneError> {
-    let r = &p.rargs;
-    if r.len() % 3 != 0 {
-        return Err(bad(
-            p,
-            format!("{} reals is not a whole number of vertices", r.len()),
-        ));
-    }
-    let n = r.len() / 3;
+fn polygon(p: &Primitive, verts: &[DVec3]) -> Result<(), SceneError> {
+    let n = verts.len();
     if n < 3 {
         return Err(degenerate(p, format!("{n} vertices, at least 3 needed")));
     }
     // Scale into [-1, 1] first so that products cannot overflow.
-    let scale = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = verts
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs().max_element()));
     if scale == 0.0 {
         return Err(degenerate(p, "zero area".into()));
     }
-    let v = |k: usize| {
-        let o = 3 * (k % n);
-        [r[o] / scale, r[o + 1] / scale, r[o + 2] / scale]
-    };
+    let v = |k: usize| verts[k % n].to_array().map(|c| c / scale);
     let (mut area, mut extent) = ([0.0f64; 3], 0.0f64);
     let first = v(0);
     for k in 0..n {

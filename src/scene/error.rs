@@ -1,7 +1,7 @@
 //! Scene errors: every one says where (`file:line:col`), which primitive
 //! (type and identifier) and what is wrong, like Radiance's `objerror`.
 
-use super::Span;
+use super::{PrimType, Primitive, Span};
 
 /// An error reading or checking a scene.
 #[derive(Debug, thiserror::Error)]
@@ -15,6 +15,26 @@ impl SceneError {
     pub fn new(span: Span, kind: SceneErrorKind) -> Self {
         SceneError { span, kind }
     }
+
+    /// A [`SceneErrorKind::Degenerate`] error for `p`.
+    pub fn degenerate(p: &Primitive, reason: impl Into<String>) -> Self {
+        let kind = SceneErrorKind::Degenerate {
+            ptype: p.ptype,
+            name: p.name.clone(),
+            reason: reason.into(),
+        };
+        SceneError::new(p.span.clone(), kind)
+    }
+
+    /// A [`SceneErrorKind::BadArguments`] error for `p`.
+    pub fn bad_arguments(p: &Primitive, reason: impl Into<String>) -> Self {
+        let kind = SceneErrorKind::BadArguments {
+            ptype: p.ptype,
+            name: p.name.clone(),
+            reason: reason.into(),
+        };
+        SceneError::new(p.span.clone(), kind)
+    }
 }
 
 /// What went wrong; the `Display` text is part of the user interface and is
@@ -24,41 +44,41 @@ pub enum SceneErrorKind {
     /// Geometry that encloses no area or volume.
     #[error("degenerate {ptype} \"{name}\": {reason}")]
     Degenerate {
-        ptype: String,
+        ptype: PrimType,
         name: String,
         reason: String,
     },
     /// Arguments that are present but wrong for the primitive.
     #[error("bad arguments for {ptype} \"{name}\": {reason}")]
     BadArguments {
-        ptype: String,
+        ptype: PrimType,
         name: String,
         reason: String,
     },
     /// A type word that is no Radiance primitive type.
-    #[error("unknown type \"{ptype}\"{}", for_name(name))]
-    UnknownType { ptype: String, name: Option<String> },
+    #[error("unknown type \"{word}\"{}", for_name(name))]
+    UnknownType { word: String, name: Option<String> },
     /// A Radiance type radfarm does not render.
     #[error(
         "unsupported type \"{ptype}\" for \"{name}\" \
          (--skip-unsupported leaves such primitives out)"
     )]
-    Unsupported { ptype: String, name: String },
+    Unsupported { ptype: PrimType, name: String },
     /// A modifier name with no earlier definition.
     #[error("undefined modifier \"{modifier}\" for {ptype} \"{name}\"")]
     UndefinedModifier {
         modifier: String,
-        ptype: String,
+        ptype: PrimType,
         name: String,
     },
     /// `inherit` used anywhere but as the modifier of an `alias`.
     #[error("modifier \"inherit\" is only allowed for alias, not for {ptype} \"{name}\"")]
-    MisplacedInherit { ptype: String, name: String },
+    MisplacedInherit { ptype: PrimType, name: String },
     /// The number of string, integer or real arguments is wrong for the type.
     #[error("wrong number of {what} for {ptype} \"{name}\": found {found}, expected {expected}")]
     WrongCount {
         what: &'static str,
-        ptype: String,
+        ptype: PrimType,
         name: String,
         found: usize,
         expected: String,
@@ -68,7 +88,7 @@ pub enum SceneErrorKind {
     BadCount {
         what: &'static str,
         word: String,
-        ptype: String,
+        ptype: PrimType,
         name: String,
     },
     /// A word where a number belongs.
@@ -76,21 +96,21 @@ pub enum SceneErrorKind {
     NotANumber {
         expected: &'static str,
         word: String,
-        ptype: String,
+        ptype: PrimType,
         name: String,
     },
     /// `inf`, `nan`, or a number too large for a double.
     #[error("non-finite number \"{word}\" in {ptype} \"{name}\"")]
     NonFinite {
         word: String,
-        ptype: String,
+        ptype: PrimType,
         name: String,
     },
     /// The file ended inside a primitive.
     #[error("unexpected end of file: expected {expected}{}", in_prim(prim))]
     UnexpectedEof {
         expected: String,
-        prim: Option<(String, String)>,
+        prim: Option<(PrimType, String)>,
     },
     /// A scene file (given or named by an inline command) that does not exist.
     #[error("cannot open scene file \"{path}\": no such file")]
@@ -135,7 +155,7 @@ fn for_name(name: &Option<String>) -> String {
     }
 }
 
-fn in_prim(prim: &Option<(String, String)>) -> String {
+fn in_prim(prim: &Option<(PrimType, String)>) -> String {
     match prim {
         Some((t, n)) => format!(" in {t} \"{n}\""),
         None => String::new(),

@@ -10,7 +10,7 @@
 //! by the bevel; names spell vertex numbers in genbox's alphabet.
 
 use super::parser::{parse_real, RawPrim, Real};
-use super::{SceneError, SceneErrorKind as K, Span};
+use super::{PrimType, SceneError, SceneErrorKind as K, Span};
 
 /// genbox's letters for vertex numbers 0..63.
 const LETTERS: &[u8; 64] = b"0123456789._ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz";
@@ -98,11 +98,11 @@ impl BoxSpec {
         })
     }
 
-    fn prim(&self, ptype: &str, verts: &[u8], rargs: Vec<f64>) -> RawPrim {
+    fn prim(&self, ptype: PrimType, verts: &[u8], rargs: Vec<f64>) -> RawPrim {
         let letters: String = verts.iter().map(|&v| LETTERS[v as usize] as char).collect();
         RawPrim {
             modifier: self.mat.clone(),
-            ptype: ptype.to_string(),
+            ptype,
             name: format!("{}.{letters}", self.name),
             sargs: Vec::new(),
             iargs: Vec::new(),
@@ -113,7 +113,7 @@ impl BoxSpec {
 
     fn polygon(&self, verts: &[u8]) -> RawPrim {
         let r = verts.iter().flat_map(|&v| self.vertex(v)).collect();
-        self.prim("polygon", verts, r)
+        self.prim(PrimType::Polygon, verts, r)
     }
 }
 
@@ -184,12 +184,12 @@ fn make(spec: &BoxSpec, round: bool) -> Vec<RawPrim> {
         for e in ROUND_EDGES {
             let mut r: Vec<f64> = e.iter().flat_map(|&v| spec.vertex(v)).collect();
             r.push(spec.bevel);
-            out.push(spec.prim("cylinder", &e, r));
+            out.push(spec.prim(PrimType::Cylinder, &e, r));
         }
         for v in [0o70, 0o71, 0o72, 0o73, 0o74, 0o75, 0o76, 0o77] {
             let mut r = spec.vertex(v).to_vec();
             r.push(spec.bevel);
-            out.push(spec.prim("sphere", &[v], r));
+            out.push(spec.prim(PrimType::Sphere, &[v], r));
         }
     } else {
         out.extend(BEVEL_FACES.iter().map(|f| spec.polygon(f)));

@@ -38,7 +38,7 @@ fn centre(r: &[f64]) -> [f64; 3] {
 fn facing(prims: &[RawPrim], mid: [f64; 3]) -> Vec<f64> {
     prims
         .iter()
-        .filter(|p| p.ptype == "polygon")
+        .filter(|p| p.ptype == PrimType::Polygon)
         .map(|p| {
             let (n, c) = (normal(&p.rargs), centre(&p.rargs));
             (0..3).map(|k| n[k] * (c[k] - mid[k])).sum::<f64>().signum()
@@ -91,14 +91,14 @@ fn bevelled_box() {
 #[test]
 fn rounded_box() {
     let b = genbox("m b 2 2 2 -r 0.25");
-    let count = |t: &str| b.iter().filter(|p| p.ptype == t).count();
+    let count = |t: &str| b.iter().filter(|p| p.ptype.name() == t).count();
     assert_eq!(
         (count("polygon"), count("cylinder"), count("sphere")),
         (6, 12, 8)
     );
-    let cyl = b.iter().find(|p| p.ptype == "cylinder").unwrap();
+    let cyl = b.iter().find(|p| p.ptype == PrimType::Cylinder).unwrap();
     assert_eq!(cyl.rargs, [0.25, 0.25, 0.25, 1.75, 0.25, 0.25, 0.25]);
-    let sph = b.iter().find(|p| p.ptype == "sphere").unwrap();
+    let sph = b.iter().find(|p| p.ptype == PrimType::Sphere).unwrap();
     assert_eq!(
         (sph.name.as_str(), sph.rargs.as_slice()),
         ("b.s", &[0.25, 0.25, 0.25, 0.25][..])

@@ -7,10 +7,12 @@
 //! Files: `lexer` (words with spans), `parser` (primitives and their
 //! argument lists), `command` (inline `!` commands), `xf` (transform
 //! matrices), `xform` and `genbox` (those two commands in-process),
-//! `resolve` (modifiers, alias, skipping unsupported types), `check`
-//! (degenerate geometry), `types` (Radiance's type list), `write` (scene
-//! text back out).
+//! `resolve` (modifiers, alias, skipping unsupported types), `types`
+//! (Radiance's type list, [`PrimType`]), `args` (each primitive's arguments
+//! counted and decoded once, [`SurfaceArgs`]), `check` (degenerate
+//! geometry), `write` (scene text back out).
 
+mod args;
 mod check;
 mod command;
 mod error;
@@ -23,10 +25,10 @@ mod write;
 mod xf;
 mod xform;
 
-pub use check::check_geometry;
+pub use args::{ArgList, CountError, SurfaceArgs};
 pub use error::{SceneError, SceneErrorKind};
 pub use parser::CommandPolicy;
-pub use types::{is_material, is_supported, is_surface};
+pub use types::{Kind, PrimType};
 pub use write::write_rad;
 
 use parser::Reader;
@@ -129,13 +131,14 @@ impl fmt::Display for Span {
 /// Index of a primitive in [`SceneDescription::primitives`].
 pub type PrimIndex = usize;
 
-/// One primitive as read from a scene file (Radiance's `OBJREC`).
+/// One primitive as read from a scene file (Radiance's `OBJREC`), made by
+/// [`Primitive::new`], which decodes and checks its arguments.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Primitive {
     /// The modifier this primitive uses, resolved at read time; `None` is `void`.
     pub modifier: Option<PrimIndex>,
-    /// The type keyword (`polygon`, `plastic`, ...).
-    pub ptype: String,
+    /// The type (`polygon`, `plastic`, ...).
+    pub ptype: PrimType,
     /// The identifier.
     pub name: String,
     pub sargs: Vec<String>,
@@ -143,6 +146,8 @@ pub struct Primitive {
     pub rargs: Vec<f64>,
     /// Where the primitive starts (its modifier token).
     pub span: Span,
+    /// A surface's real arguments, decoded once ([`Primitive::surface`]).
+    surface: Option<SurfaceArgs>,
 }
 
 /// The primitives of all scene files, in the order read (inline commands

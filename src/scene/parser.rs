@@ -5,10 +5,10 @@
 //! of [`RawPrim`]s whose modifiers are still names; [`super::resolve`]
 //! turns them into a [`super::SceneDescription`].
 
+use super::args::check_counts;
 use super::command;
 use super::lexer::{Lexer, Start, Token};
-use super::types;
-use super::{SceneError, SceneErrorKind as K, Span};
+use super::{PrimType, SceneError, SceneErrorKind as K, Span};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -16,7 +16,7 @@ use std::sync::Arc;
 #[derive(Clone, Debug, PartialEq)]
 pub struct RawPrim {
     pub modifier: String,
-    pub ptype: String,
+    pub ptype: PrimType,
     pub name: String,
     /// For `alias`, the one word naming the original.
     pub sargs: Vec<String>,
@@ -139,13 +139,13 @@ pub fn read_scene_file(path: &Path, at: &Span) -> Result<String, SceneError> {
 
 /// The primitive whose words follow, for error messages.
 struct Ctx {
-    ptype: String,
+    ptype: PrimType,
     name: String,
 }
 
 fn need(lx: &mut Lexer, expected: &str, ctx: Option<&Ctx>) -> Result<Token, SceneError> {
     lx.word().ok_or_else(|| {
-        let prim = ctx.map(|c| (c.ptype.clone(), c.name.clone()));
+        let prim = ctx.map(|c| (c.ptype, c.name.clone()));
         SceneError::new(
             lx.span(),
             K::UnexpectedEof {
@@ -160,38 +160,34 @@ fn need(lx: &mut Lexer, expected: &str, ctx: Option<&Ctx>) -> Result<Token, Scen
 fn read_primitive(lx: &mut Lexer) -> Result<RawPrim, SceneError> {
     let m = need(lx, "a modifier", None)?;
     let t = need(lx, "a type", None)?;
-    if !types::is_known(&t.text) {
+    let Some(ptype) = PrimType::from_name(&t.text) else {
         let name = lx.word().map(|w| w.text);
         return Err(SceneError::new(
             t.span,
-            K::UnknownType {
-                ptype: t.text,
-                name,
-            },
+            K::UnknownType { word: t.text, name },
         ));
-    }
-    let n = need(lx, &format!("an identifier for {}", t.text), None)?;
+    };
+    let n = need(lx, &format!("an identifier for {ptype}"), None)?;
     let ctx = Ctx {
-        ptype: t.text,
+        ptype,
         name: n.text,
     };
     let mut p = RawPrim {
         modifier: m.text,
-        ptype: String::new(),
+        ptype,
         name: String::new(),
         sargs: Vec::new(),
         iargs: Vec::new(),
         rargs: Vec::new(),
         span: m.span,
     };
-    if ctx.ptype == "alias" {
+    if ctx.ptype == PrimType::Alias {
         p.sargs
             .push(need(lx, "the name of the original", Some(&ctx))?.text);
     } else {
         read_args(lx, &ctx, &mut p)?;
         check_layout(&ctx, &p)?;
     }
-    p.ptype = ctx.ptype;
     p.name = ctx.name;
     Ok(p)
 }
@@ -225,29 +221,18 @@ fn read_count(lx: &mut Lexer, ctx: &Ctx, what: &'static str) -> Result<usize, Sc
             K::BadCount {
                 what,
                 word: tok.text,
-                ptype: ctx.ptype.clone(),
+                ptype: ctx.ptype,
                 name: ctx.name.clone(),
             },
         )
     })
 }
 
+/// Counts are checked as soon as they are read, so that a wrong count is
+/// reported before anything about modifiers.
 fn check_layout(ctx: &Ctx, p: &RawPrim) -> Result<(), SceneError> {
-    if !types::is_supported(&ctx.ptype) {
-        return Ok(());
-    }
-    types::check_counts(&ctx.ptype, p.sargs.len(), p.iargs.len(), p.rargs.len()).map_err(|e| {
-        SceneError::new(
-            p.span.clone(),
-            K::WrongCount {
-                what: e.list.noun(),
-                ptype: ctx.ptype.clone(),
-                name: ctx.name.clone(),
-                found: e.found,
-                expected: e.expected,
-            },
-        )
-    })
+    check_counts(ctx.ptype, p.sargs.len(), p.iargs.len(), p.rargs.len())
+        .map_err(|e| e.at(&p.span, ctx.ptype, &ctx.name))
 }
 
 fn not_number(tok: Token, expected: &'static str, ctx: &Ctx) -> SceneError {
@@ -256,7 +241,7 @@ fn not_number(tok: Token, expected: &'static str, ctx: &Ctx) -> SceneError {
         K::NotANumber {
             expected,
             word: tok.text,
-            ptype: ctx.ptype.clone(),
+            ptype: ctx.ptype,
             name: ctx.name.clone(),
         },
     )
@@ -269,7 +254,7 @@ fn real_arg(tok: Token, ctx: &Ctx) -> Result<f64, SceneError> {
             tok.span,
             K::NonFinite {
                 word: tok.text,
-                ptype: ctx.ptype.clone(),
+                ptype: ctx.ptype,
                 name: ctx.name.clone(),
             },
         )),

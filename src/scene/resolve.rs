@@ -7,8 +7,7 @@
 //! used them as modifier uses their modifier instead.
 
 use super::parser::RawPrim;
-use super::types;
-use super::{check_geometry, PrimIndex, Primitive, SceneDescription};
+use super::{PrimIndex, PrimType, Primitive, SceneDescription};
 use super::{SceneError, SceneErrorKind as K};
 use std::collections::HashMap;
 
@@ -27,7 +26,7 @@ pub struct Resolver {
     scene: SceneDescription,
     defs: HashMap<String, Def>,
     /// Skipped types in first-seen order, with counts.
-    skipped: Vec<(String, usize)>,
+    skipped: Vec<(PrimType, usize)>,
 }
 
 impl Resolver {
@@ -46,7 +45,7 @@ impl Resolver {
                 p.span.clone(),
                 K::UndefinedModifier {
                     modifier: name.to_string(),
-                    ptype: p.ptype.clone(),
+                    ptype: p.ptype,
                     name: p.name.clone(),
                 },
             )
@@ -59,7 +58,7 @@ impl Resolver {
             "inherit" => Err(SceneError::new(
                 p.span.clone(),
                 K::MisplacedInherit {
-                    ptype: p.ptype.clone(),
+                    ptype: p.ptype,
                     name: p.name.clone(),
                 },
             )),
@@ -72,11 +71,11 @@ impl Resolver {
 
     /// Add the next primitive.
     pub fn add(&mut self, p: RawPrim) -> Result<(), SceneError> {
-        if p.ptype == "alias" {
+        if p.ptype == PrimType::Alias {
             return self.add_alias(p);
         }
         let modifier = self.modifier_of(&p)?;
-        if !types::is_supported(&p.ptype) {
+        if !p.ptype.is_supported() {
             if !self.skip_unsupported {
                 return Err(SceneError::new(
                     p.span,
@@ -86,40 +85,29 @@ impl Resolver {
                     },
                 ));
             }
-            self.count_skipped(&p.ptype);
-            if types::is_modifier(&p.ptype) {
+            self.count_skipped(p.ptype);
+            if p.ptype.is_modifier() {
                 self.defs.insert(p.name, Def::Skipped(modifier));
             }
             return Ok(());
         }
-        let prim = Primitive {
-            modifier,
-            ptype: p.ptype,
-            name: p.name,
-            sargs: p.sargs,
-            iargs: p.iargs,
-            rargs: p.rargs,
-            span: p.span,
-        };
-        if types::is_surface(&prim.ptype) {
-            check_geometry(&prim)?;
-        }
+        let prim = Primitive::new(modifier, p.ptype, p.name, p.sargs, p.iargs, p.rargs, p.span)?;
         self.push(prim);
         Ok(())
     }
 
     fn push(&mut self, prim: Primitive) {
         let index = self.scene.primitives.len();
-        if types::is_modifier(&prim.ptype) {
+        if prim.ptype.is_modifier() {
             self.defs.insert(prim.name.clone(), Def::Kept(index));
         }
         self.scene.primitives.push(prim);
     }
 
-    fn count_skipped(&mut self, ptype: &str) {
-        match self.skipped.iter_mut().find(|(t, _)| t == ptype) {
+    fn count_skipped(&mut self, ptype: PrimType) {
+        match self.skipped.iter_mut().find(|(t, _)| *t == ptype) {
             Some((_, n)) => *n += 1,
-            None => self.skipped.push((ptype.to_string(), 1)),
+            None => self.skipped.push((ptype, 1)),
         }
     }
 
@@ -132,12 +120,9 @@ impl Resolver {
                 let orig = &self.scene.primitives[i];
                 let prim = Primitive {
                     modifier: if inherit { orig.modifier } else { given },
-                    ptype: orig.ptype.clone(),
                     name: p.name,
-                    sargs: orig.sargs.clone(),
-                    iargs: orig.iargs.clone(),
-                    rargs: orig.rargs.clone(),
                     span: p.span,
+                    ..orig.clone()
                 };
                 self.push(prim);
             }

@@ -77,7 +77,7 @@ fn alias_copies_the_original() {
     );
     assert_eq!(names(&s), ["red", "glow1", "red2", "red3", "red4", "ball"]);
     let red3 = &s.primitives[3];
-    assert_eq!((red3.ptype.as_str(), red3.rargs[0]), ("plastic", 0.5));
+    assert_eq!((red3.ptype.name(), red3.rargs[0]), ("plastic", 0.5));
     assert_eq!(modifier_name(&s, 3), Some("red2"));
     // `inherit` keeps the original's own modifier.
     assert_eq!(s.primitives[4].rargs[0], 0.2);

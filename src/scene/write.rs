@@ -32,7 +32,7 @@ fn write_primitive(out: &mut String, scene: &SceneDescription, p: &Primitive) {
         out,
         "\n{} {} {}",
         word(modifier),
-        word(&p.ptype),
+        word(p.ptype.name()),
         word(&p.name)
     );
     let _ = write!(out, "{}", p.sargs.len());

@@ -12,9 +12,8 @@
 //! outward.
 
 use super::parser::{RawPrim, Reader};
-use super::types;
 use super::xf::{parse_xf, Xf};
-use super::{SceneError, SceneErrorKind as K, Span};
+use super::{PrimType, SceneError, SceneErrorKind as K, Span};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -224,23 +223,24 @@ impl Options {
     /// Transform one primitive (xform's `xfobject`).
     fn apply(&self, p: &RawPrim) -> RawPrim {
         let mut q = p.clone();
-        let surface = types::is_known(&p.ptype) && !types::is_modifier(&p.ptype);
+        let surface = !p.ptype.is_modifier();
         if surface {
             if let Some(m) = &self.newmod {
                 q.modifier = m.clone();
             }
             if self.invert {
-                q.ptype = types::inverse_surface(&p.ptype).to_string();
+                q.ptype = p.ptype.inverse();
             }
             if let Some(pre) = &self.prefix {
                 q.name = format!("{pre}.{}", p.name);
             }
         }
-        self.apply_args(&p.ptype, &mut q);
+        self.apply_args(p.ptype, &mut q);
         q
     }
 
-    fn apply_args(&self, ptype: &str, q: &mut RawPrim) {
+    fn apply_args(&self, ptype: PrimType, q: &mut RawPrim) {
+        use PrimType as T;
         let (xf, r) = (&self.xf, &mut q.rargs);
         let pt = |r: &mut [f64], k: usize| {
             let v = xf.point([r[k], r[k + 1], r[k + 2]]);
@@ -252,7 +252,7 @@ impl Options {
             r[k..k + 3].copy_from_slice(&v.map(|c| c * s));
         };
         match (ptype, r.len()) {
-            ("polygon", n) if n % 3 == 0 => {
+            (T::Polygon, n) if n % 3 == 0 => {
                 for k in (0..n).step_by(3) {
                     pt(r, k);
                 }
@@ -265,25 +265,25 @@ impl Options {
                     *r = verts.concat();
                 }
             }
-            ("sphere" | "bubble", 4) => {
+            (T::Sphere | T::Bubble, 4) => {
                 pt(r, 0);
                 r[3] *= xf.sca;
             }
-            ("cone" | "cup", 8) | ("cylinder" | "tube", 7) => {
+            (T::Cone | T::Cup, 8) | (T::Cylinder | T::Tube, 7) => {
                 pt(r, 0);
                 pt(r, 3);
                 r[6..].iter_mut().for_each(|v| *v *= xf.sca);
             }
-            ("ring", 8) => {
+            (T::Ring, 8) => {
                 pt(r, 0);
                 vec(r, 3, self.invert);
                 r[6..].iter_mut().for_each(|v| *v *= xf.sca);
             }
-            ("source", 4) => vec(r, 0, false),
-            ("glow", 4) => r[3] *= xf.sca,
-            ("spotlight", 7) => vec(r, 4, false),
-            ("dielectric", 5) => r[..3].iter_mut().for_each(|v| *v = v.powf(1.0 / xf.sca)),
-            (t, _) if types::has_func(t) || t == "instance" || t == "mesh" => {
+            (T::Source, 4) => vec(r, 0, false),
+            (T::Glow, 4) => r[3] *= xf.sca,
+            (T::Spotlight, 7) => vec(r, 4, false),
+            (T::Dielectric, 5) => r[..3].iter_mut().for_each(|v| *v = v.powf(1.0 / xf.sca)),
+            (t, _) if t.has_func() || t == T::Instance || t == T::Mesh => {
                 if self.xf_args.first().is_some_and(|a| a != "-i") {
                     q.sargs.extend(["-i".to_string(), "1".to_string()]);
                 }

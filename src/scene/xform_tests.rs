@@ -2,6 +2,7 @@
 
 use super::super::{parse_str, LoadOptions, SceneDescription};
 use super::*;
+use crate::scene::PrimType;
 
 fn words(s: &str) -> Vec<String> {
     s.split_whitespace().map(String::from).collect()
@@ -127,7 +128,7 @@ fn mirror_reverses_polygons() {
         "xform -I",
         "m sphere b 0 0 4 0 0 0 1\nm ring r 0 0 8 0 0 0 0 0 1 0 1\n",
     );
-    assert_eq!(s.primitives[2].ptype, "bubble");
+    assert_eq!(s.primitives[2].ptype, PrimType::Bubble);
     assert!(close(&s.primitives[3].rargs[3..6], &[0.0, 0.0, -1.0]));
 }
 

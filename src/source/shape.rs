@@ -1,4 +1,4 @@
-//! Setting up each kind of source from its primitive's real arguments
+//! Setting up each kind of source from its primitive's decoded arguments
 //! (Radiance's srcsupp.c: `ssetsrc`, `sphsetsrc`, `fsetsrc`, `rsetsrc`,
 //! `makespot`), and the ray-to-source intersection used to aim samples
 //! (srcvalue's test that a sample really reaches the source).
@@ -6,22 +6,14 @@
 use super::{LightSource, SourceShape, Spot};
 use crate::material::Material;
 use crate::raytrace::perpendicular;
-use crate::scene::{PrimIndex, SceneDescription, SceneError, SceneErrorKind};
+use crate::scene::{PrimIndex, PrimType, SceneDescription, SceneError, SurfaceArgs};
 use glam::DVec3;
 use std::f64::consts::PI;
 
 const FTINY: f64 = 1e-6;
 
 fn bad(scene: &SceneDescription, prim: PrimIndex, reason: &str) -> SceneError {
-    let p = &scene.primitives[prim];
-    SceneError::new(
-        p.span.clone(),
-        SceneErrorKind::BadArguments {
-            ptype: p.ptype.clone(),
-            name: p.name.clone(),
-            reason: reason.to_string(),
-        },
-    )
+    SceneError::bad_arguments(&scene.primitives[prim], reason)
 }
 
 /// Radiance's `setflatss`: a square of area `ss2` about the normal.
@@ -47,7 +39,6 @@ pub(super) fn make_source(
         return Ok(None);
     }
     let p = &scene.primitives[prim];
-    let r = &p.rargs;
     let mut src = LightSource {
         surface,
         prim,
@@ -68,16 +59,14 @@ pub(super) fn make_source(
         Material::Glow { radius, .. } => Some(radius),
         _ => None,
     };
-    if p.ptype != "source" && glow.is_some_and(|g| g <= FTINY) {
+    if p.ptype != PrimType::Source && glow.is_some_and(|g| g <= FTINY) {
         return Ok(None);
     }
-    match p.ptype.as_str() {
-        "source" if r.len() == 4 => {
-            let d = DVec3::new(r[0], r[1], r[2]);
-            if d.length() == 0.0 {
-                return Err(bad(scene, prim, "zero direction"));
-            }
-            let theta = r[3].to_radians() / 2.0;
+    // The decoded arguments, as written (Radiance's srcsupp.c reads the
+    // object's arguments, not the intersection routines' set-up).
+    match (p.ptype, p.surface()) {
+        (PrimType::Source, Some(&SurfaceArgs::Source { dir: d, angle })) => {
+            let theta = angle.to_radians() / 2.0;
             if theta <= FTINY {
                 return Err(bad(scene, prim, "zero size"));
             }
@@ -87,55 +76,61 @@ pub(super) fn make_source(
             src.srad = (src.ss2 / PI).sqrt();
             src.ss = flat_ss(src.snorm, src.ss2);
         }
-        "sphere" if r.len() == 4 => {
-            if r[3] <= FTINY {
+        (PrimType::Sphere, Some(&SurfaceArgs::Sphere { center, radius })) => {
+            if radius <= FTINY {
                 return Err(bad(scene, prim, "illegal source radius"));
             }
-            src.shape = SourceShape::Sphere {
-                center: DVec3::new(r[0], r[1], r[2]),
-                radius: r[3],
-            };
-            src.sloc = DVec3::new(r[0], r[1], r[2]);
-            src.srad = r[3];
-            src.ss2 = PI * r[3] * r[3];
-            let s = 0.7236 * r[3];
+            src.shape = SourceShape::Sphere { center, radius };
+            src.sloc = center;
+            src.srad = radius;
+            src.ss2 = PI * radius * radius;
+            let s = 0.7236 * radius;
             src.ss = [DVec3::X * s, DVec3::Y * s, DVec3::Z * s];
         }
-        "ring" if r.len() == 8 => {
-            let axis = DVec3::new(r[3], r[4], r[5]);
-            if r[7] <= FTINY || axis.length() == 0.0 {
+        (
+            PrimType::Ring,
+            Some(&SurfaceArgs::Ring {
+                center,
+                normal: axis,
+                r0,
+                r1,
+            }),
+        ) => {
+            if r1 <= FTINY || axis.length() == 0.0 {
                 return Err(bad(scene, prim, "illegal source radius"));
             }
-            if r[6] > 0.0 {
+            if r0 > 0.0 {
                 return Err(bad(scene, prim, "cannot hit source center"));
             }
-            src.shape = SourceShape::Disc { radius: r[7] };
-            src.sloc = DVec3::new(r[0], r[1], r[2]);
+            src.shape = SourceShape::Disc { radius: r1 };
+            src.sloc = center;
             src.snorm = axis.normalize();
-            src.srad = r[7];
-            src.ss2 = PI * r[7] * r[7];
+            src.srad = r1;
+            src.ss2 = PI * r1 * r1;
             src.ss = flat_ss(src.snorm, src.ss2);
         }
-        "cylinder" if r.len() == 7 => {
-            let (p0, p1) = (DVec3::new(r[0], r[1], r[2]), DVec3::new(r[3], r[4], r[5]));
+        (
+            PrimType::Cylinder,
+            Some(&SurfaceArgs::Cone {
+                p0, p1, r0: radius, ..
+            }),
+        ) => {
             let al = p0.distance(p1);
-            if r[6] <= FTINY || al == 0.0 {
+            if radius <= FTINY || al == 0.0 {
                 return Err(bad(scene, prim, "illegal source radius"));
             }
             let ad = (p1 - p0) / al;
-            src.shape = SourceShape::Cylinder {
-                p0,
-                p1,
-                radius: r[6],
-            };
+            src.shape = SourceShape::Cylinder { p0, p1, radius };
             src.sloc = (p0 + p1) * 0.5;
             src.snorm = ad;
             src.srad = 0.5 * al;
-            src.ss2 = 2.0 * r[6] * al;
-            let w = perpendicular(ad) * (0.8559 * r[6]);
+            src.ss2 = 2.0 * radius * al;
+            let w = perpendicular(ad) * (0.8559 * radius);
             src.ss = [ad * (0.5 * al), w.cross(ad), w];
         }
-        "polygon" if r.len() >= 9 && r.len() % 3 == 0 => polygon(scene, prim, &mut src)?,
+        (PrimType::Polygon, Some(SurfaceArgs::Polygon { verts })) if verts.len() >= 3 => {
+            polygon(scene, prim, verts.clone(), &mut src)?
+        }
         _ => {
             return Err(bad(
                 scene,
@@ -166,13 +161,9 @@ pub(super) fn make_source(
 fn polygon(
     scene: &SceneDescription,
     prim: PrimIndex,
+    verts: Vec<DVec3>,
     src: &mut LightSource,
 ) -> Result<(), SceneError> {
-    let verts: Vec<DVec3> = scene.primitives[prim]
-        .rargs
-        .chunks_exact(3)
-        .map(|c| DVec3::new(c[0], c[1], c[2]))
-        .collect();
     let n = verts.len();
     let mut nv = DVec3::ZERO;
     for i in 0..n {
