@@ -71,6 +71,15 @@ fn wrong_argument_counts() {
         err("red ring r 0 0 -8 0\n"),
         "t.rad:2:16: bad real count \"-8\" for ring \"r\""
     );
+    // Materials' counts are read by the same layout table, at load time.
+    assert_eq!(
+        err("void antimatter hole 0 0 0\n"),
+        "t.rad:2:1: wrong number of strings for antimatter \"hole\": found 0, expected at least 1"
+    );
+    assert_eq!(
+        err("void plastic p 0 0 4 1 1 1 0\n"),
+        "t.rad:2:1: wrong number of reals for plastic \"p\": found 4, expected 5"
+    );
 }
 
 #[test]
@@ -154,6 +163,35 @@ fn degenerate_geometry() {
         (
             "red source sun 0 0 4 0 0 0 0.5",
             "degenerate source \"sun\": zero direction vector",
+        ),
+        // One text per mistake, whichever surface makes it.
+        (
+            "red cone c 0 0 8 0 0 0 0 0 1 -2 1",
+            "degenerate cone \"c\": negative radius -2",
+        ),
+        (
+            "red ring r 0 0 8 0 0 0 0 0 1 1 -0.5",
+            "degenerate ring \"r\": negative radius -0.5",
+        ),
+        (
+            "red tube t 0 0 7 0 0 0 0 0 1 0",
+            "degenerate tube \"t\": zero radius",
+        ),
+        (
+            "red cup c 0 0 8 1e6 0 0 1e6 0 1e-8 1 1",
+            "degenerate cup \"c\": both ends of the axis are the same point",
+        ),
+        (
+            "red ring r 0 0 8 0 0 0 1e-200 0 0 0 1",
+            "degenerate ring \"r\": zero normal vector",
+        ),
+        (
+            "red source sun 0 0 4 0 0 1 -0.5",
+            "degenerate source \"sun\": negative angle -0.5",
+        ),
+        (
+            "red source sun 0 0 4 0 0 1 0",
+            "degenerate source \"sun\": zero angle",
         ),
     ];
     for (text, message) in cases {
