@@ -8,8 +8,8 @@
 //! Prints, per window count, the primary rays, their ratio to the
 //! sequential render's and the time taken.
 
-use radfarm::material::RenderOptions;
 use radfarm::pict::{render_image, render_window, windows, Memo, PictParams};
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{FrameRays, Renderer};
 use radfarm::scene::{load_files, LoadOptions};
 use radfarm::view::View;

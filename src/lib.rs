@@ -26,4 +26,6 @@ pub mod raytrace;
 pub mod render;
 pub mod scene;
 pub mod source;
+#[cfg(test)]
+pub(crate) mod testkit;
 pub mod view;

@@ -8,7 +8,7 @@ mod common;
 use radfarm::ambient::{AmbientParams, AmbientRecord};
 use radfarm::image::compare::compare;
 use radfarm::image::Image;
-use radfarm::material::RenderOptions;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::Renderer;
 use radfarm::render::{seeded_frame, FrameResult};
 use radfarm::view::View;

@@ -7,7 +7,7 @@
 mod common;
 
 use radfarm::bundle::{load_unpacked, sha256_hex, Bundle, BundleError, MAIN_SCENE};
-use radfarm::material::RenderOptions;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::Renderer;
 use radfarm::scene::{Primitive, SceneDescription, Span};
 use serde::Serialize;

@@ -8,8 +8,8 @@ mod common;
 use common::{load, view};
 use radfarm::cli::args::Switch;
 use radfarm::cli::distributed::{render_farm, EstimateBy, FarmArgs, Order, Strategy};
-use radfarm::material::RenderOptions;
 use radfarm::pict::PictParams;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{render_frame, FrameRays};
 use std::sync::Arc;
 

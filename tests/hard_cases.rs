@@ -7,8 +7,8 @@ mod common;
 
 use common::{load, render, view};
 use glam::DVec3;
-use radfarm::material::RenderOptions;
 use radfarm::raytrace::Ray;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::Renderer;
 
 fn scene() -> Renderer {

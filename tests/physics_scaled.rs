@@ -3,9 +3,9 @@
 //! closed-form answer within 1% at scales 1e-3, 1 and 1e5.
 
 use glam::DVec3;
-use radfarm::material::RenderOptions;
 use radfarm::random::RandomKey;
 use radfarm::raytrace::Ray;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::Renderer;
 use radfarm::scene::{load_files, LoadOptions};
 use std::f64::consts::PI;

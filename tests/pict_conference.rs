@@ -9,8 +9,8 @@
 mod common;
 
 use radfarm::image::Image;
-use radfarm::material::RenderOptions;
 use radfarm::pict::{reconcile, render_bars, scanbars, BarsOutput, Memo, PictParams};
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{render_frame, FrameRays};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;

@@ -9,10 +9,10 @@ mod common;
 
 use radfarm::color::Color;
 use radfarm::image::Image;
-use radfarm::material::RenderOptions;
 use radfarm::pict::{
     reconcile, render_bars, render_image, scanbars, Memo, PictParams, PixelSource,
 };
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{FrameRays, Renderer};
 use radfarm::source::small_sources;
 use radfarm::view::View;

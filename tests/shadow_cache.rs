@@ -6,7 +6,7 @@
 mod common;
 
 use radfarm::ambient::AmbientParams;
-use radfarm::material::RenderOptions;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{FrameResult, Renderer};
 
 const CONFERENCE: (&str, &str) = (

@@ -10,9 +10,9 @@ use crate::color::Color;
 use crate::costmap::{thread_cpu_seconds, CostMapFile, PixelCosts};
 use crate::image;
 use crate::image::Image;
-use crate::material::RenderOptions;
 use crate::pict::{self, PictParams};
 use crate::raytrace::RayCounts;
+use crate::raytrace::RenderOptions;
 use crate::render::{
     render_frame, render_frame_threads, seeded_frame, FrameProgress, FrameRays, Renderer,
 };

@@ -3,15 +3,17 @@
 //! and `m_light()` of source.c for light, illum, glow and spotlight), plus
 //! the irradiance hack of raytrace.c (`-i`).
 //!
-//! Shading is generic over a [`Tracer`], which the renderer implements on
-//! top of its BVH; child rays, shadow rays and random numbers go through it,
-//! so the hot path is monomorphised and allocates nothing.
+//! Shading is generic over a [`Tracer`] (raytrace/), which the renderer
+//! implements on top of its BVH; child rays, shadow rays, random numbers,
+//! direct light (`tracer.direct`) and ambient light (`tracer.ambient`) go
+//! through it, so the hot path is monomorphised and allocates nothing, and
+//! this module never imports `source`.
 //!
-//! Wiring: at load time build a [`MaterialTable`], each surface's material
-//! (`material_of`) and the [`SourceSet`]. A view ray is
-//! `tracer.trace(&ray, None, &RayState::primary())`; the tracer's `trace`
-//! intersects and returns [`ray_value`] (black background), its `shadow`
-//! returns [`shadow_transmission`] with the same intersection, and its
+//! Wiring: at load time build a [`MaterialTable`] and each surface's
+//! material (`material_of`). A view ray is
+//! `tracer.trace(&ray, None, &RayState::primary())`; the renderer's `trace`
+//! intersects and shades the hit with [`shade`] (render/trace.rs), its
+//! `shadow` walks to the source with [`shadow_pass_at`], and its
 //! `random(dim)` draws from the current ray's `RandomKey`, the key of a
 //! child being its parent's `child(n)` for the n-th child traced.
 
@@ -20,27 +22,20 @@ mod glass;
 mod light;
 mod mirror;
 mod normal;
-mod options;
-mod ray;
 #[cfg(test)]
 mod robust_tests;
 #[cfg(test)]
 mod shading_tests;
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
-pub(crate) mod testtracer;
-mod trace;
 
 pub use light::{spot_out, spot_solid_angle};
-pub use options::RenderOptions;
-pub use ray::{ClipSet, RayState, RayType, MAXCLIP};
-pub use trace::{extinction, ray_value, shadow_pass_at, shadow_transmission, SurfaceHit};
 
 use crate::color::Color;
-use crate::raytrace::Ray;
+use crate::raytrace::{
+    Ray, RayState, RayType, RenderOptions, ShadeContext, SurfaceHit, Tracer, MAXCLIP,
+};
 use crate::scene::{PrimIndex, SceneDescription, SceneError};
-use crate::source::SourceSet;
 use glam::DVec3;
 
 /// Radiance's `FTINY`.
@@ -182,74 +177,14 @@ impl MaterialTable {
     }
 }
 
-/// Where and how a ray hit a surface.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadeContext {
-    /// The hit point.
-    pub point: DVec3,
-    /// The surface normal as Radiance orients it (unit).
-    pub normal: DVec3,
-    /// The incoming ray's unit direction.
-    pub dir: DVec3,
-    /// True if the ray hit the back (`dir . normal > 0`).
-    pub back: bool,
-    /// The surface hit; child rays leave it.
-    pub surface: u32,
-    /// True for polygons and rings (Radiance's `isflat`).
-    pub flat: bool,
-    /// Distance along the ray to the hit (Radiance's `rot`).
-    pub dist: f64,
-    /// The ray's bookkeeping.
-    pub state: RayState,
-}
-
-impl ShadeContext {
-    /// Radiance's `rod`: cosine between the reversed ray and the normal.
-    #[inline]
-    pub fn rod(&self) -> f64 {
-        -self.dir.dot(self.normal)
-    }
-}
-
-/// What shading reads besides the hit: materials, sources and options.
+/// What shading reads besides the hit and the tracer: the materials (for
+/// illum and mirror alternates) and the options. Light sources and the
+/// ambient cache are the tracer's: a material reaches them through
+/// [`Tracer::direct`] and [`Tracer::ambient`].
 #[derive(Clone, Copy)]
 pub struct ShadeEnv<'a> {
     pub materials: &'a MaterialTable,
-    pub sources: &'a SourceSet,
     pub opts: &'a RenderOptions,
-}
-
-/// The renderer's side of shading: it traces the rays materials spawn.
-pub trait Tracer {
-    /// Traces child ray `ray` leaving surface `leaving` and returns the
-    /// radiance it brings back (before the caller's coefficient), including
-    /// extinction by `state.extinction` over the distance travelled.
-    fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color;
-    /// The transmittance (0 blocked, 1 clear) of the path from `ray.org`
-    /// along `ray.dir` to light source `state.source`, at most `tmax` away
-    /// (infinite for distant sources); the source's own surface does not
-    /// block. Surfaces in between are passed with [`shadow_pass`].
-    fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color;
-    /// A uniform number in [0, 1) for dimension `dim` of the current path
-    /// (a pure function of pixel, sample, path and `dim`).
-    fn random(&mut self, dim: u32) -> f64;
-
-    /// The indirect light at the hit of `ctx` over the hemisphere of
-    /// `normal` (which faces the side being lit), times `reflectance`
-    /// (Radiance's `multambient(aval, r, nrm)`). `n` tells apart the calls
-    /// of one hit (0: reflection, 1: diffuse transmission). The default is
-    /// the constant `-av`, which is what `-ab 0` gives.
-    fn ambient(
-        &mut self,
-        ctx: &ShadeContext,
-        env: &ShadeEnv,
-        normal: DVec3,
-        reflectance: Color,
-        n: u64,
-    ) -> Color {
-        let _ = (ctx, normal, n);
-        reflectance * env.opts.av
-    }
 }
 
 /// Spawns and traces a child ray (Radiance's `rayorigin()` + `rayvalue()`),
@@ -379,4 +314,29 @@ pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> Shadow
         }
         _ => ShadowPass::Blocked,
     }
+}
+
+/// How a shadow ray `ray` in `state` passes its hit `hit` (the shading
+/// context there, and [`shadow_pass`] of its material): a surface whose
+/// modifier is clipped, or that has no material, lets it through
+/// unchanged. The renderer's shadow walk (render/trace.rs) and its shadow
+/// cache both decide with this.
+#[inline]
+pub fn shadow_pass_at(
+    env: &ShadeEnv,
+    ray: &Ray,
+    state: &RayState,
+    hit: &SurfaceHit,
+) -> (ShadeContext, ShadowPass) {
+    let ctx = hit.context(ray, state);
+    let clipped = hit.modifier.is_some_and(|m| state.clip.contains(m));
+    let pass = match hit.material.and_then(|m| env.materials.get(m)) {
+        Some(mat) if !clipped => shadow_pass(mat, &ctx, env),
+        _ => ShadowPass::Through {
+            factor: Color::ONE,
+            dir: ray.dir,
+            state: *state,
+        },
+    };
+    (ctx, pass)
 }

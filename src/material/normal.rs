@@ -168,16 +168,14 @@ pub(super) fn shade_normal<T: Tracer>(
         if nd.rblt {
             c += nd.scolor;
         }
-        col += tracer.ambient(ctx, env, nd.pnorm, c, 0);
+        col += tracer.ambient(ctx, nd.pnorm, c, 0);
     }
     if nd.tdiff > FTINY {
         // The other side's ambient, over the flipped normal (flipsurface).
         let t = if nd.tblt { nd.trans } else { nd.tdiff };
-        col += tracer.ambient(ctx, env, -nd.pnorm, nd.mcolor * t, 1);
+        col += tracer.ambient(ctx, -nd.pnorm, nd.mcolor * t, 1);
     }
-    col + crate::source::direct(ctx, col, env, tracer, |ldir, omega| {
-        dirnorm(&nd, ldir, omega)
-    })
+    col + tracer.direct(ctx, col, |ldir, omega| dirnorm(&nd, ldir, omega))
 }
 
 /// The coefficient of a source of solid angle `omega` in direction `ldir`

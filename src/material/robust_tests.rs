@@ -1,10 +1,9 @@
 //! Robustness: shading is a pure function of the sample's random key, and
 //! random and grazing rays give finite, non-negative values.
 
-use super::testtracer::{prim, Shape, TestTracer};
 use super::*;
 use crate::scene::SceneDescription;
-use crate::source::SourceSet;
+use crate::testkit::{prim, LitScene, Shape, TestTracer};
 
 #[test]
 fn shading_is_a_pure_function_of_the_sample() {
@@ -16,19 +15,12 @@ fn shading_is_a_pure_function_of_the_sample() {
     let disc = [0.0, 0.0, 2.0, 0.0, 0.0, -1.0, 0.0, 0.5];
     let src = prim(&mut s, Some(lamp), "ring", "src", &[], &disc);
     let m = prim(&mut s, None, "metal", "m", &[], &[0.8, 0.7, 0.6, 0.9, 0.2]);
-    let mats = MaterialTable::build(&s).unwrap();
-    let sources = SourceSet::build(&s, &mats, &[(0, src)]).unwrap();
-    let opts = RenderOptions {
+    let lit = LitScene::build(&s, &[(0, src)]).with(RenderOptions {
         ss: 4.0,
         dj: 1.0,
         av: Color::splat(0.1),
         ..Default::default()
-    };
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
+    });
     let shapes = vec![
         (
             Shape::Disc {
@@ -38,16 +30,9 @@ fn shading_is_a_pure_function_of_the_sample() {
             },
             lamp,
         ),
-        (
-            Shape::Disc {
-                c: DVec3::ZERO,
-                n: DVec3::Z,
-                r: f64::INFINITY,
-            },
-            m,
-        ),
+        (Shape::ground(f64::INFINITY), m),
     ];
-    let mut tr = TestTracer::new(env, shapes);
+    let mut tr = lit.tracer(shapes);
     tr.background = |d| Color::splat(d.z.max(0.0));
     let ray = Ray::new(
         DVec3::new(1.0, 0.0, 1.0),
@@ -127,19 +112,13 @@ fn grazing_and_random_rays_stay_finite() {
         let mut mats = vec![Material::from_primitive(&s, 0).unwrap(), None];
         mats.push(Some(m.clone()));
         let mats = MaterialTable::from_vec(mats);
-        let sources = SourceSet::build(&s, &mats, &[(0, src)]).unwrap();
-        let opts = RenderOptions {
+        let lit = LitScene::build_with(&s, mats, &[(0, src)]).with(RenderOptions {
             ss: 4.0,
             dj: 1.0,
             lr: -8,
             av: Color::splat(0.2),
             ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
+        });
         let shapes = vec![
             (
                 Shape::Sphere {
@@ -148,14 +127,7 @@ fn grazing_and_random_rays_stay_finite() {
                 },
                 lamp,
             ),
-            (
-                Shape::Disc {
-                    c: DVec3::ZERO,
-                    n: DVec3::Z,
-                    r: f64::INFINITY,
-                },
-                2,
-            ),
+            (Shape::ground(f64::INFINITY), 2),
             (
                 Shape::Sphere {
                     c: DVec3::new(3.0, 0.0, 0.5),
@@ -164,7 +136,7 @@ fn grazing_and_random_rays_stay_finite() {
                 2,
             ),
         ];
-        let mut tr = TestTracer::new(env, shapes);
+        let mut tr = lit.tracer(shapes);
         tr.background = |_| Color::ONE;
         for k in 0..500 {
             let key = crate::random::RandomKey::pixel(1, k, 0, 0);

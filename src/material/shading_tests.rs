@@ -1,10 +1,9 @@
 //! Shading tests: Fresnel, glass, the specular threshold and sampling,
 //! antimatter and illum.
 
-use super::testtracer::{prim, Shape, TestTracer};
 use super::*;
 use crate::scene::SceneDescription;
-use crate::source::SourceSet;
+use crate::testkit::{prim, LitScene, Shape};
 
 /// Fresnel reflectance of an interface for both polarisations.
 fn fresnel(cos1: f64, n1: f64, n2: f64) -> (f64, f64) {
@@ -18,32 +17,19 @@ fn fresnel(cos1: f64, n1: f64, n2: f64) -> (f64, f64) {
 #[test]
 fn dielectric_slab_transmits_as_fresnel() {
     // A slab of index 1.5 between z = 0 and z = -1; light only from below.
-    let mats = MaterialTable::from_vec(vec![Some(Material::Dielectric {
+    // A low -lw keeps the weak internal reflections (the default 1e-3
+    // stops the second one at normal incidence, as in Radiance).
+    let lit = LitScene::unlit(vec![Some(Material::Dielectric {
         color: Color::ONE,
         rindex: 1.5,
         hartmann: 0.0,
-    })]);
-    let sources = SourceSet::default();
-    // A low -lw keeps the weak internal reflections (the default 1e-3
-    // stops the second one at normal incidence, as in Radiance).
-    let opts = RenderOptions {
+    })])
+    .with(RenderOptions {
         lw: 1e-7,
         ..Default::default()
-    };
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
+    });
     let shapes = vec![
-        (
-            Shape::Disc {
-                c: DVec3::ZERO,
-                n: DVec3::Z,
-                r: f64::INFINITY,
-            },
-            0,
-        ),
+        (Shape::ground(f64::INFINITY), 0),
         (
             Shape::Disc {
                 c: -DVec3::Z,
@@ -53,7 +39,7 @@ fn dielectric_slab_transmits_as_fresnel() {
             0,
         ),
     ];
-    let mut tr = TestTracer::new(env, shapes);
+    let mut tr = lit.tracer(shapes);
     tr.background = |d| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
     for deg in [0.0f64, 30.0, 45.0, 60.0, 75.0] {
         let (s, c) = deg.to_radians().sin_cos();
@@ -95,26 +81,11 @@ fn dielectric_slab_transmits_as_fresnel() {
 #[test]
 fn glass_pane_matches_radiance_formula() {
     let tn = 0.96;
-    let mats = MaterialTable::from_vec(vec![Some(Material::Glass {
+    let lit = LitScene::unlit(vec![Some(Material::Glass {
         color: Color::splat(tn),
         rindex: 1.52,
     })]);
-    let sources = SourceSet::default();
-    let opts = RenderOptions::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
-    let shapes = vec![(
-        Shape::Disc {
-            c: DVec3::ZERO,
-            n: DVec3::Z,
-            r: f64::INFINITY,
-        },
-        0,
-    )];
-    let mut tr = TestTracer::new(env, shapes);
+    let mut tr = lit.tracer(vec![(Shape::ground(f64::INFINITY), 0)]);
     tr.background = |d| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
     let got = tr
         .trace(&Ray::new(DVec3::Z, -DVec3::Z), None, &RayState::primary())
@@ -132,41 +103,23 @@ fn glass_pane_matches_radiance_formula() {
     assert!((got - 0.88).abs() < 0.005);
 }
 
-/// A tracer over the plane z = 0 of material `m` that counts traced rays
-/// and returns radiance `bg` for escaping rays.
-fn plane_env(m: Material) -> (MaterialTable, SourceSet) {
-    (MaterialTable::from_vec(vec![Some(m)]), SourceSet::default())
-}
-
 #[test]
 fn rough_specular_sampled_only_above_threshold() {
-    let plane = vec![(
-        Shape::Disc {
-            c: DVec3::ZERO,
-            n: DVec3::Z,
-            r: f64::INFINITY,
-        },
-        0,
-    )];
+    let plane = vec![(Shape::ground(f64::INFINITY), 0)];
     let dir = DVec3::new(0.6, 0.0, -0.8);
     let ray = Ray::new(-dir, dir);
     for (spec, st, sampled) in [(0.1, 0.15, false), (0.1, 0.05, true), (0.2, 0.15, true)] {
-        let (mats, src) = plane_env(Material::Plastic {
+        let lit = LitScene::unlit(vec![Some(Material::Plastic {
             color: Color::ONE,
             spec,
             rough: 0.1,
-        });
-        let opts = RenderOptions {
+        })])
+        .with(RenderOptions {
             st,
             av: Color::splat(0.5),
             ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &src,
-            opts: &opts,
-        };
-        let mut tr = TestTracer::new(env, plane.clone());
+        });
+        let mut tr = lit.tracer(plane.clone());
         tr.background = |_| Color::ONE;
         let c = tr.trace(&ray, None, &RayState::primary());
         // One primary ray, plus one specular sample if above threshold.
@@ -187,44 +140,21 @@ fn rough_specular_sampled_only_above_threshold() {
 
 #[test]
 fn specular_sampling_count_and_zero_jitter() {
-    let plane = vec![(
-        Shape::Disc {
-            c: DVec3::ZERO,
-            n: DVec3::Z,
-            r: f64::INFINITY,
-        },
-        0,
-    )];
+    let plane = vec![(Shape::ground(f64::INFINITY), 0)];
     let dir = DVec3::new(0.6, 0.0, -0.8);
-    let (mats, src) = plane_env(Material::Metal {
+    let mut lit = LitScene::unlit(vec![Some(Material::Metal {
         color: Color::ONE,
         spec: 0.9,
         rough: 0.2,
-    });
+    })]);
     // -ss 4: four samples for a view ray.
-    let opts = RenderOptions {
-        ss: 4.0,
-        ..Default::default()
-    };
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &src,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, plane.clone());
+    lit.opts.ss = 4.0;
+    let mut tr = lit.tracer(plane.clone());
     tr.trace(&Ray::new(-dir, dir), None, &RayState::primary());
     assert_eq!(tr.children, 5);
     // -ss 0: the one sample goes exactly to the mirror direction.
-    let opts = RenderOptions {
-        ss: 0.0,
-        ..Default::default()
-    };
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &src,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, plane);
+    lit.opts.ss = 0.0;
+    let mut tr = lit.tracer(plane);
     tr.background = |d| {
         if (d - DVec3::new(0.6, 0.0, 0.8)).length() < 1e-12 {
             Color::ONE
@@ -249,26 +179,12 @@ fn antimatter_cuts_a_hole() {
         &[0.5, 0.5, 0.5, 0.0, 0.0],
     );
     let a = prim(&mut s, None, "antimatter", "hole", &["grey"], &[]);
-    let mats = MaterialTable::build(&s).unwrap();
-    let src = SourceSet::default();
-    let opts = RenderOptions {
+    let lit = LitScene::build(&s, &[]).with(RenderOptions {
         av: Color::ONE,
         ..Default::default()
-    };
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &src,
-        opts: &opts,
-    };
+    });
     let shapes = vec![
-        (
-            Shape::Disc {
-                c: DVec3::ZERO,
-                n: DVec3::Z,
-                r: f64::INFINITY,
-            },
-            g,
-        ),
+        (Shape::ground(f64::INFINITY), g),
         (
             Shape::Sphere {
                 c: DVec3::ZERO,
@@ -277,7 +193,7 @@ fn antimatter_cuts_a_hole() {
             a,
         ),
     ];
-    let mut tr = TestTracer::new(env, shapes);
+    let mut tr = lit.tracer(shapes);
     tr.background = |_| Color::splat(7.0);
     let down = |x: f64| Ray::new(DVec3::new(x, 0.0, 5.0), -DVec3::Z);
     // Through the sphere the ground is gone; outside it is there.
@@ -297,29 +213,14 @@ fn illum_looks_like_its_alternate() {
     let _pane = prim(&mut s, None, "glass", "pane", &[], &[0.96, 0.96, 0.96]);
     let i = prim(&mut s, None, "illum", "win", &["pane"], &[50.0, 50.0, 50.0]);
     let v = prim(&mut s, None, "illum", "open", &[], &[50.0, 50.0, 50.0]);
-    let mats = MaterialTable::build(&s).unwrap();
-    let src = SourceSet::default();
-    let opts = RenderOptions::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &src,
-        opts: &opts,
-    };
+    let lit = LitScene::build(&s, &[]);
     let ray = Ray::new(DVec3::Z, -DVec3::Z);
     let bg = |d: DVec3| if d.z < 0.0 { Color::ONE } else { Color::ZERO };
     for (m, want) in [
         (i, glass::glass_coefs(Color::splat(0.96), 1.52, 1.0).0.x),
         (v, 1.0),
     ] {
-        let shapes = vec![(
-            Shape::Disc {
-                c: DVec3::ZERO,
-                n: DVec3::Z,
-                r: f64::INFINITY,
-            },
-            m,
-        )];
-        let mut tr = TestTracer::new(env, shapes);
+        let mut tr = lit.tracer(vec![(Shape::ground(f64::INFINITY), m)]);
         tr.background = bg;
         let c = tr.trace(&ray, None, &RayState::primary());
         assert!((c.x - want).abs() < 1e-12, "{c} vs {want}");
@@ -350,24 +251,10 @@ fn rough_specular_sampling_mean_matches_rtrace() {
         &[],
         &[0.8, 0.8, 0.8, 0.9, 0.2],
     );
-    let mats = MaterialTable::build(&s).unwrap();
-    let sources = SourceSet::build(&s, &mats, &[(u32::MAX, sky)]).unwrap();
+    let mut lit = LitScene::build(&s, &[(u32::MAX, sky)]);
     for (ss, want, sigma) in [(1.0, 0.39762, 0.00253), (4.0, 0.343554, 0.00113)] {
-        let opts = RenderOptions {
-            ss,
-            ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
-        let ground = Shape::Disc {
-            c: DVec3::ZERO,
-            n: DVec3::Z,
-            r: 1000.0,
-        };
-        let mut tr = TestTracer::new(env, vec![(ground, m)]);
+        lit.opts.ss = ss;
+        let mut tr = lit.tracer(vec![(Shape::ground(1000.0), m)]);
         let ray = Ray::new(
             DVec3::new(1.0, 0.0, 1.0),
             DVec3::new(-1.0, 0.0, -1.0).normalize(),

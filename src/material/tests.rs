@@ -1,9 +1,8 @@
 //! Material tests: argument errors, white furnace, Fresnel, glass, mirror.
 
-use super::testtracer::{prim, Shape, TestTracer};
 use super::*;
 use crate::scene::SceneDescription;
-use crate::source::SourceSet;
+use crate::testkit::{prim, LitScene, Shape};
 
 fn err(ptype: &str, sargs: &[&str], rargs: &[f64]) -> String {
     let mut s = SceneDescription::default();
@@ -103,22 +102,8 @@ fn parses_layouts_and_resolves_names() {
 /// Shades a ray hitting the plane z = 0 from direction `dir` with material
 /// `m` under uniform incident radiance 1 (background and `-av`).
 fn furnace(m: Material, dir: DVec3, opts: &RenderOptions) -> Color {
-    let mats = MaterialTable::from_vec(vec![Some(m)]);
-    let sources = SourceSet::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts,
-    };
-    let shapes = vec![(
-        Shape::Disc {
-            c: DVec3::ZERO,
-            n: DVec3::Z,
-            r: f64::INFINITY,
-        },
-        0,
-    )];
-    let mut tr = TestTracer::new(env, shapes);
+    let lit = LitScene::unlit(vec![Some(m)]).with(opts.clone());
+    let mut tr = lit.tracer(vec![(Shape::ground(f64::INFINITY), 0)]);
     tr.background = |_| Color::ONE;
     let n = 400;
     let mut sum = Color::ZERO;

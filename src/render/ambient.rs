@@ -7,8 +7,8 @@
 use super::{BvhTracer, Renderer};
 use crate::ambient::{AmbientCalc, AmbientParams, AmbientQuery, AmbientSample, AmbientTracer};
 use crate::color::Color;
-use crate::material::{Material, RayState, RayType, ShadeContext, ShadeEnv};
-use crate::raytrace::Ray;
+use crate::material::Material;
+use crate::raytrace::{Ray, RayState, RayType, ShadeContext};
 use glam::DVec3;
 
 /// Child number of a hit's ambient keys: far above the child rays a
@@ -73,14 +73,13 @@ impl BvhTracer<'_> {
     pub(super) fn multambient(
         &mut self,
         ctx: &ShadeContext,
-        env: &ShadeEnv,
         normal: DVec3,
         reflectance: Color,
         n: u64,
     ) -> Color {
         let r = self.renderer;
         let Some(calc) = r.ambient.as_ref() else {
-            return reflectance * env.opts.av;
+            return reflectance * r.opts.av;
         };
         let q = AmbientQuery {
             pos: ctx.point,

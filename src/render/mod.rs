@@ -2,32 +2,33 @@
 //! sources, and the primary rays of one frame (Radiance's rpict
 //! `pixvalue` and raytrace.c's `rayvalue`/`raytrans` wired to the BVH;
 //! srcdraw.c's `drawsources` through `PixelSource::draw_sources`).
-//! The ambient calculation's side of the tracer is in `ambient.rs`, the
-//! multi-threaded frame in `threads.rs`, the shadow cache (srcobstr.c) in
-//! `obstruct.rs`.
+//! The tracer itself (raytrace.c after intersection: a ray's value, the
+//! shadow walk, direct light) is in `trace.rs`, the ambient calculation's
+//! side of it in `ambient.rs`, the multi-threaded frame in `threads.rs`,
+//! the shadow cache (srcobstr.c) in `obstruct.rs`.
 
 mod ambient;
 mod obstruct;
 #[cfg(test)]
 mod obstruct_tests;
 mod threads;
+mod trace;
 
 pub use obstruct::forget_blockers;
 pub use threads::{render_frame_threads, FrameProgress};
+pub use trace::{ray_value, shadow_transmission};
 
 use crate::accel::{Geometry, Hit};
 use crate::ambient::AmbientCalc;
 use crate::color::Color;
-use crate::material::{
-    ray_value, shadow_transmission, MaterialTable, RayState, RayType, RenderOptions, ShadeEnv,
-    SurfaceHit, Tracer,
-};
+use crate::material::{MaterialTable, ShadeEnv};
 use crate::pict::PixelSource;
 use crate::random::RandomKey;
-use crate::raytrace::{count, Ray};
+use crate::raytrace::{count, Ray, RayState, RenderOptions, SurfaceHit, Tracer};
 use crate::scene::{PrimIndex, SceneDescription, SceneError};
 use crate::source::SourceSet;
 use crate::view::View;
+use trace::BvhTracer;
 
 /// A scene ready to trace.
 pub struct Renderer {
@@ -97,7 +98,6 @@ impl Renderer {
     fn env(&self) -> ShadeEnv<'_> {
         ShadeEnv {
             materials: &self.materials,
-            sources: &self.sources,
             opts: &self.opts,
         }
     }
@@ -159,111 +159,6 @@ impl Renderer {
             origin: None,
         };
         t.shadow(ray, None, dist, &RayState::primary().shadow(sn))
-    }
-}
-
-/// The renderer's side of shading: child rays through the BVH, keyed
-/// randomness (a child's key is its parent's `child(n)` for the n-th
-/// child, so values never depend on trace order).
-struct BvhTracer<'a> {
-    renderer: &'a Renderer,
-    key: RandomKey,
-    next_child: u64,
-    /// Aft clipping distance of the view ray (`-va`); children are unclipped.
-    tmax: f64,
-    /// The ambient level of the rays being traced (Radiance's `rdepth` of
-    /// `multambient`): 0 outside any hemisphere, a sample's level inside.
-    level: u32,
-    /// The hit whose hemisphere is being sampled, while it is.
-    origin: Option<ambient::SampleOrigin>,
-}
-
-impl BvhTracer<'_> {
-    /// Traces `ray` with `key` for its own random numbers; the radiance
-    /// and the distance to the hit (infinite if none).
-    fn trace_keyed(
-        &mut self,
-        ray: &Ray,
-        leaving: Option<u32>,
-        state: &RayState,
-        key: RandomKey,
-    ) -> (Color, f64) {
-        let r = self.renderer;
-        count(|c| {
-            let t = state.rtype;
-            if t.has(RayType::PRIMARY) {
-                c.primary += 1;
-            } else if t.has(RayType::AMBIENT) {
-                c.ambient += 1;
-            } else if t.has(RayType::REFRACTED) || t.has(RayType::TRANS) {
-                c.transmitted += 1;
-            } else {
-                c.specular += 1;
-            }
-        });
-        let (saved, n) = (self.key, self.next_child);
-        self.key = key;
-        self.next_child = 0;
-        let tmax = std::mem::replace(&mut self.tmax, f64::INFINITY);
-        let hit = r.intersect(ray, leaving, tmax);
-        let env = r.env();
-        let col = ray_value(self, &env, ray, state, hit, Color::ZERO);
-        self.key = saved;
-        self.next_child = n;
-        (col, hit.map_or(f64::INFINITY, |h| h.t))
-    }
-}
-
-impl Tracer for BvhTracer<'_> {
-    fn trace(&mut self, ray: &Ray, leaving: Option<u32>, state: &RayState) -> Color {
-        let key = self.key.child(self.next_child);
-        let (col, _) = self.trace_keyed(ray, leaving, state, key);
-        self.next_child += 1;
-        col
-    }
-
-    fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color {
-        let r = self.renderer;
-        count(|c| c.shadow += 1);
-        let env = r.env();
-        let cached = state
-            .source
-            .filter(|_| r.shadow_cache)
-            .map(|sn| (sn, r.shadow_bin(sn, ray)));
-        if let Some(sn) = cached {
-            if r.cached_blocker_stops(&env, ray, leaving, tmax, state, sn) {
-                count(|c| c.shadow_blocked += 1);
-                return Color::ZERO;
-            }
-        }
-        let mut last = None;
-        let t = shadow_transmission(&env, ray, leaving, tmax, state, |ray, l, t| {
-            let hit = r.intersect(ray, l, t);
-            last = hit.map(|h| h.surface).or(last);
-            hit
-        });
-        if t == Color::ZERO {
-            count(|c| c.shadow_blocked += 1);
-            if let (Some(sn), Some(s)) = (cached, last) {
-                r.remember_blocker(sn, s);
-            }
-        }
-        t
-    }
-
-    fn random(&mut self, dim: u32) -> f64 {
-        self.key.get(dim)
-    }
-
-    fn ambient(
-        &mut self,
-        ctx: &crate::material::ShadeContext,
-        env: &ShadeEnv,
-        normal: glam::DVec3,
-        reflectance: Color,
-        n: u64,
-    ) -> Color {
-        self.multambient(ctx, env, normal, reflectance, n)
     }
 }
 

@@ -36,8 +36,8 @@
 //! and test half.)
 
 use super::Renderer;
-use crate::material::{shadow_pass_at, Material, MaterialTable, RayState, ShadeEnv, ShadowPass};
-use crate::raytrace::{count, perpendicular, Ray};
+use crate::material::{shadow_pass_at, Material, MaterialTable, ShadeEnv, ShadowPass};
+use crate::raytrace::{count, perpendicular, Ray, RayState};
 use crate::scene::PrimIndex;
 use crate::source::{LightSource, SourceSet};
 use glam::DVec3;

@@ -5,9 +5,9 @@
 use super::obstruct::{forget_blockers, remember};
 use super::{BvhTracer, Renderer};
 use crate::color::Color;
-use crate::material::{RayState, RenderOptions, Tracer};
 use crate::random::RandomKey;
 use crate::raytrace::{take_counts, Ray};
+use crate::raytrace::{RayState, RenderOptions, Tracer};
 use crate::scene::{parse_str, LoadOptions};
 use glam::DVec3;
 

@@ -27,10 +27,9 @@
 //! makes most such tests cost one primitive intersection, without changing
 //! any answer.
 
-use super::{sample::for_each_sample, shape::aim};
+use super::{sample::for_each_sample, shape::aim, SourceSet};
 use crate::color::{bright, Color};
-use crate::material::{ShadeContext, ShadeEnv, Tracer};
-use crate::raytrace::Ray;
+use crate::raytrace::{Ray, RenderOptions, ShadeContext, Tracer};
 use glam::DVec3;
 use std::cell::RefCell;
 
@@ -57,64 +56,59 @@ thread_local! {
     static CONTRIBS: RefCell<Vec<Contrib>> = const { RefCell::new(Vec::new()) };
 }
 
-/// The direct contribution at the hit of `ctx`: `coef(dir, omega)` is the
-/// material's coefficient for a source of solid angle `omega` in unit
-/// direction `dir`; `accum` is the ray's value so far (for `-dt`).
+/// The direct contribution at the hit of `ctx` from `sources`:
+/// `coef(dir, omega)` is the material's coefficient for a source of solid
+/// angle `omega` in unit direction `dir`; `accum` is the ray's value so far
+/// (for `-dt`). A renderer's [`Tracer::direct`] answers with this, passing
+/// itself for the shadow rays and random numbers.
 pub fn direct<T: Tracer>(
     ctx: &ShadeContext,
     accum: Color,
-    env: &ShadeEnv,
+    sources: &SourceSet,
+    opts: &RenderOptions,
     tracer: &mut T,
     mut coef: impl FnMut(DVec3, f64) -> Color,
 ) -> Color {
-    if env.sources.is_empty() {
+    if sources.is_empty() {
         return Color::ZERO;
     }
     let mut list = CONTRIBS.with(|c| std::mem::take(&mut *c.borrow_mut()));
     list.clear();
-    for (sn, src) in env.sources.sources.iter().enumerate() {
+    for (sn, src) in sources.sources.iter().enumerate() {
         let mut rand = |dim| tracer.random(dim);
         let (first, mut samples) = (list.len(), 0usize);
-        for_each_sample(
-            src,
-            sn,
-            ctx.point,
-            ctx.state.weight,
-            env.opts,
-            &mut rand,
-            |s| {
-                samples += 1;
-                let c = coef(s.dir, s.dom);
-                if c.max_element() <= 0.0 {
-                    return;
-                }
-                let Some(dist) = aim(src, ctx.point, s.dir) else {
-                    return;
-                };
-                let val = c * src.emission;
-                let brt = bright(val);
-                if brt > 0.0 {
-                    list.push(Contrib {
-                        source: sn,
-                        dir: s.dir,
-                        dist,
-                        val,
-                        brt,
-                        tail: 0.0,
-                        known: None,
-                    });
-                }
-            },
-        );
+        for_each_sample(src, sn, ctx.point, ctx.state.weight, opts, &mut rand, |s| {
+            samples += 1;
+            let c = coef(s.dir, s.dom);
+            if c.max_element() <= 0.0 {
+                return;
+            }
+            let Some(dist) = aim(src, ctx.point, s.dir) else {
+                return;
+            };
+            let val = c * src.emission;
+            let brt = bright(val);
+            if brt > 0.0 {
+                list.push(Contrib {
+                    source: sn,
+                    dir: s.dir,
+                    dist,
+                    val,
+                    brt,
+                    tail: 0.0,
+                    known: None,
+                });
+            }
+        });
         if samples == 1 && list.len() > first {
             let c = &mut list[first];
-            match shadow_test(c, ctx, env, tracer) {
+            match shadow_test(c, ctx, sources, tracer) {
                 Some(t) => c.known = Some(t),
                 None => list.truncate(first),
             }
         }
     }
-    let total = test_shadows(&mut list, ctx, accum, env, tracer);
+    let total = test_shadows(&mut list, ctx, accum, (sources, opts), tracer);
     CONTRIBS.with(|c| *c.borrow_mut() = list);
     total
 }
@@ -123,13 +117,13 @@ pub fn direct<T: Tracer>(
 fn shadow_test<T: Tracer>(
     c: &Contrib,
     ctx: &ShadeContext,
-    env: &ShadeEnv,
+    sources: &SourceSet,
     tracer: &mut T,
 ) -> Option<Color> {
     let state = ctx.state.shadow(c.source);
     let ray = Ray::new(ctx.point, c.dir);
     let t = tracer.shadow(&ray, Some(ctx.surface), c.dist, &state);
-    (bright(t * env.sources.sources[c.source].emission) > FTINY).then_some(t)
+    (bright(t * sources.sources[c.source].emission) > FTINY).then_some(t)
 }
 
 /// Sorts the contributions, shadow tests the significant ones and adds
@@ -139,7 +133,7 @@ fn test_shadows<T: Tracer>(
     list: &mut [Contrib],
     ctx: &ShadeContext,
     accum: Color,
-    env: &ShadeEnv,
+    (sources, opts): (&SourceSet, &RenderOptions),
     tracer: &mut T,
 ) -> Color {
     list.sort_unstable_by(|a, b| b.brt.total_cmp(&a.brt).then(a.source.cmp(&b.source)));
@@ -149,8 +143,8 @@ fn test_shadows<T: Tracer>(
         tail += c.brt;
         c.tail = tail;
     }
-    let nshadcheck = ((n as f64).powf(env.opts.dc) + 0.5) as usize;
-    let thresh = env.opts.dt / ctx.state.weight;
+    let nshadcheck = ((n as f64).powf(opts.dc) + 0.5) as usize;
+    let thresh = opts.dt / ctx.state.weight;
     let (mut total, mut nhits, mut sn) = (Color::ZERO, 0usize, 0usize);
     while sn < n {
         let rest = if sn + nshadcheck >= n {
@@ -163,7 +157,7 @@ fn test_shadows<T: Tracer>(
         }
         let c = list[sn];
         sn += 1;
-        let known = c.known.or_else(|| shadow_test(&c, ctx, env, tracer));
+        let known = c.known.or_else(|| shadow_test(&c, ctx, sources, tracer));
         if let Some(t) = known {
             total += c.val * t;
             nhits += 1;

@@ -2,11 +2,9 @@
 //! radius, spotlights, shadows through glass and a mirror image (the `-dt`
 //! shortcut: untested_tests.rs).
 
-use super::tests::{close, irradiance_opts, setup, L};
 use crate::color::Color;
-use crate::material::testtracer::{prim, Shape, TestTracer};
-use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
-use crate::raytrace::Ray;
+use crate::raytrace::{Ray, RenderOptions};
+use crate::testkit::{close, irradiance_opts, lamp_scene, prim, Shape, TestTracer, L};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -16,7 +14,7 @@ fn ambient_value_and_radiance_mode() {
         c: DVec3::new(0.0, 0.0, 2.0),
         r: 0.5,
     };
-    let set = setup(
+    let set = lamp_scene(
         ("light", &[L, L, L]),
         "sphere",
         &[0.0, 0.0, 2.0, 0.5],
@@ -51,49 +49,37 @@ fn light_visibility_and_glow_radius() {
         r: 0.5,
     };
     for (dv, want) in [(true, L), (false, 0.0)] {
-        let set = setup(
+        let set = lamp_scene(
             ("light", &[L, L, L]),
             "sphere",
             &[0.0, 0.0, 2.0, 0.5],
             Some(sh),
         );
-        let mats = MaterialTable::build(&set.scene).unwrap();
-        let sources = set.sources(&mats);
-        let opts = RenderOptions {
+        let lit = set.lit(&RenderOptions {
             dv,
             ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
-        let mut tr = TestTracer::new(env, set.shapes.clone());
-        let c = tr.trace(
-            &Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z),
-            None,
-            &RayState::primary(),
-        );
+        });
+        let mut tr = lit.tracer(set.shapes.clone());
+        let c = tr.view(&Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z));
         assert_eq!(c.x, want);
     }
     // A glow of radius 0 is no source; one of radius 1 lights only within it.
-    let set = setup(
+    let set = lamp_scene(
         ("glow", &[L, L, L, 0.0]),
         "sphere",
         &[0.0, 0.0, 2.0, 0.5],
         Some(sh),
     );
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    assert!(set.sources(&mats).is_empty());
+    assert!(set.sources().is_empty());
     // The ground point is 2 from the glow's centre.
-    let set = setup(
+    let set = lamp_scene(
         ("glow", &[L, L, L, 1.5]),
         "sphere",
         &[0.0, 0.0, 2.0, 0.5],
         Some(sh),
     );
     assert_eq!(set.value(DVec3::ZERO, 1.0, &irradiance_opts()).y, 0.0);
-    let set = setup(
+    let set = lamp_scene(
         ("glow", &[L, L, L, 2.5]),
         "sphere",
         &[0.0, 0.0, 2.0, 0.5],
@@ -112,7 +98,7 @@ fn spotlight_cone() {
         r: 0.05,
     };
     let mat: &[f64] = &[L, L, L, 60.0, 0.0, 0.0, -1.0];
-    let set = setup(
+    let set = lamp_scene(
         ("spotlight", mat),
         "ring",
         &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.05],
@@ -134,7 +120,7 @@ fn spotlight_cone() {
 
 #[test]
 fn shadows_block_and_glass_transmits() {
-    let mut set = setup(
+    let mut set = lamp_scene(
         ("light", &[L, L, L]),
         "source",
         &[0.0, 0.0, 1.0, 0.533],
@@ -184,7 +170,7 @@ fn mirror_shows_light_at_the_right_place() {
         c: DVec3::new(0.0, 0.0, 2.0),
         r: 0.1,
     };
-    let mut set = setup(
+    let mut set = lamp_scene(
         ("light", &[L, L, L]),
         "sphere",
         &[0.0, 0.0, 2.0, 0.1],
@@ -199,24 +185,11 @@ fn mirror_shows_light_at_the_right_place() {
         &[0.9, 0.8, 0.7],
     );
     set.shapes[1].1 = m;
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = set.sources(&mats);
-    let opts = RenderOptions::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, set.shapes.clone());
+    let lit = set.lit(&RenderOptions::default());
+    let mut tr = lit.tracer(set.shapes.clone());
     // From (2, 0, 2), the image of the light centre is seen at (1, 0, 0).
     let eye = DVec3::new(2.0, 0.0, 2.0);
-    let look = |tr: &mut TestTracer, p: DVec3| {
-        tr.trace(
-            &Ray::new(eye, (p - eye).normalize()),
-            None,
-            &RayState::primary(),
-        )
-    };
+    let look = |tr: &mut TestTracer, p: DVec3| tr.view(&Ray::new(eye, (p - eye).normalize()));
     let c = look(&mut tr, DVec3::new(1.0, 0.0, 0.0));
     assert!(
         (c - Color::new(0.9, 0.8, 0.7) * L).abs().max_element() < 1e-9,
@@ -235,26 +208,15 @@ fn illum_is_a_source_but_not_seen() {
         n: -DVec3::Z,
         r: 0.1,
     };
-    let set = setup(
+    let set = lamp_scene(
         ("illum", &[L, L, L]),
         "ring",
         &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.1],
         Some(sh),
     );
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = set.sources(&mats);
-    let opts = RenderOptions::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, set.shapes.clone());
-    let seen = tr.trace(
-        &Ray::new(DVec3::new(0.0, 0.0, 3.0), -DVec3::Z),
-        None,
-        &RayState::primary(),
-    );
+    let lit = set.lit(&RenderOptions::default());
+    let mut tr = lit.tracer(set.shapes.clone());
+    let seen = tr.view(&Ray::new(DVec3::new(0.0, 0.0, 3.0), -DVec3::Z));
     // Grey ground (0.5) under a disc of radius 0.1 at height 1, small
     // enough for one part (no -ds subdivision): E = L * pi R^2 / h^2
     // (the exact pi L R^2 / (h^2 + R^2) is 1% less).

@@ -4,18 +4,17 @@
 //! for discs and squares.
 
 use super::sample::for_each_sample;
-use super::tests::{irradiance_opts, setup, L};
-use crate::material::testtracer::Shape;
-use crate::material::{MaterialTable, RenderOptions};
 use crate::random::RandomKey;
+use crate::raytrace::RenderOptions;
+use crate::testkit::Shape;
+use crate::testkit::{irradiance_opts, lamp_scene, LampScene, L};
 use glam::DVec3;
 use std::f64::consts::PI;
 
 /// Mean of `sum(dom * max(0, cos))` over `n` keys for source 0 of `set`
 /// seen from `org` with upward normal: the irradiance over L.
-fn mean_estimate(set: &super::tests::Setup, org: DVec3, dj: f64, n: u32) -> f64 {
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = set.sources(&mats);
+fn mean_estimate(set: &LampScene, org: DVec3, dj: f64, n: u32) -> f64 {
+    let sources = set.sources();
     let opts = RenderOptions {
         dj,
         ..irradiance_opts()
@@ -34,9 +33,9 @@ fn mean_estimate(set: &super::tests::Setup, org: DVec3, dj: f64, n: u32) -> f64 
     sum / f64::from(n)
 }
 
-fn sphere(h: f64, r: f64) -> super::tests::Setup {
+fn sphere(h: f64, r: f64) -> LampScene {
     let c = DVec3::new(0.0, 0.0, h);
-    setup(
+    lamp_scene(
         ("light", &[L, L, L]),
         "sphere",
         &[0.0, 0.0, h, r],
@@ -106,7 +105,7 @@ fn jittered_disc_and_square_means_are_closed_form() {
     // A disc of radius 1 at height 1, seen from its axis and from 0.5 off:
     // E / L = pi / 2 (1 - (h^2 + x^2 - R^2) / sqrt((h^2 + x^2 + R^2)^2 - 4 R^2 x^2)).
     let c = DVec3::new(0.0, 0.0, 1.0);
-    let disc = setup(
+    let disc = lamp_scene(
         ("light", &[L, L, L]),
         "ring",
         &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0],
@@ -132,7 +131,7 @@ fn jittered_disc_and_square_means_are_closed_form() {
         [0.5, -0.5, 1.0],
     ]
     .concat();
-    let sq = setup(("light", &[L, L, L]), "polygon", &v, None);
+    let sq = lamp_scene(("light", &[L, L, L]), "polygon", &v, None);
     let k = 0.5f64 / 1.25f64.sqrt();
     let want = 4.0 * k * k.atan();
     let got = mean_estimate(&sq, DVec3::ZERO, 1.0, 20_000);

@@ -5,9 +5,9 @@
 //! the mean over many keys) and at `-dj 0` with `-ds` subdivision.
 
 use super::sample::for_each_sample;
-use super::tests::{irradiance_opts, setup, L};
-use crate::material::{MaterialTable, RenderOptions};
 use crate::random::RandomKey;
+use crate::raytrace::RenderOptions;
+use crate::testkit::{irradiance_opts, lamp_scene, L};
 use glam::DVec3;
 
 /// E / L at `org` (normal +Z) from a polygon wholly above its horizon:
@@ -38,9 +38,8 @@ fn at(h: f64, xy: &[(f64, f64)]) -> Vec<DVec3> {
 /// the polygon, seen from `org` facing up.
 fn estimate(verts: &[DVec3], org: DVec3, ds: f64, dj: f64, n: u32) -> f64 {
     let rargs: Vec<f64> = verts.iter().flat_map(|v| v.to_array()).collect();
-    let set = setup(("light", &[L, L, L]), "polygon", &rargs, None);
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = set.sources(&mats);
+    let set = lamp_scene(("light", &[L, L, L]), "polygon", &rargs, None);
+    let sources = set.sources();
     let src = &sources.sources[0];
     let opts = RenderOptions {
         ds,

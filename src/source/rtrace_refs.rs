@@ -8,12 +8,10 @@
 //! (plus `-ss 0` for the normal materials, `-i` for irradiance) reading
 //! `x y z dx dy dz` lines.
 
-use super::SourceSet;
 use crate::color::Color;
-use crate::material::testtracer::{prim, Shape, TestTracer};
-use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
-use crate::raytrace::Ray;
+use crate::raytrace::{Ray, RenderOptions};
 use crate::scene::SceneDescription;
+use crate::testkit::{prim, LitScene, Shape};
 use glam::DVec3;
 
 pub(super) fn check(got: Color, want: [f64; 3], what: &str) {
@@ -124,17 +122,10 @@ fn normal_materials_match_rtrace() {
             &[],
             &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1000.0],
         );
-        let mats = MaterialTable::build(&s).unwrap();
-        let sources = SourceSet::build(&s, &mats, &[(0, sp), (1, g)]).unwrap();
-        let opts = RenderOptions {
+        let lit = LitScene::build(&s, &[(0, sp), (1, g)]).with(RenderOptions {
             ss: 0.0,
             ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
+        });
         let shapes = vec![
             (
                 Shape::Sphere {
@@ -143,22 +134,11 @@ fn normal_materials_match_rtrace() {
                 },
                 l,
             ),
-            (
-                Shape::Disc {
-                    c: DVec3::ZERO,
-                    n: DVec3::Z,
-                    r: 1000.0,
-                },
-                m,
-            ),
+            (Shape::ground(1000.0), m),
         ];
-        let mut tr = TestTracer::new(env, shapes);
+        let mut tr = lit.tracer(shapes);
         for (ray, w) in views.iter().zip(want) {
-            check(
-                tr.trace(ray, None, &RayState::primary()),
-                *w,
-                &format!("{t} {a:?}"),
-            );
+            check(tr.view(ray), *w, &format!("{t} {a:?}"));
         }
     }
 }
@@ -202,8 +182,7 @@ fn dielectric_ball_matches_rtrace() {
         &[],
         &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1000.0],
     );
-    let mats = MaterialTable::build(&s).unwrap();
-    let sources = SourceSet::build(&s, &mats, &[(0, sp), (1, b), (2, g)]).unwrap();
+    let mut lit = LitScene::build(&s, &[(0, sp), (1, b), (2, g)]);
     let want = [
         [0.3449126, 0.2738140, 0.2107646],
         [0.4147201, 0.3686401, 0.3225601],
@@ -219,15 +198,7 @@ fn dielectric_ball_matches_rtrace() {
     for (i, (ray, w)) in views.iter().zip(want).enumerate() {
         // The last ray again with -lw 1e-5: the refracted shadow rays miss
         // the lamp, only weak internal reflections are left.
-        let opts = RenderOptions {
-            lw: if i == 3 { 1e-5 } else { 1e-3 },
-            ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
+        lit.opts.lw = if i == 3 { 1e-5 } else { 1e-3 };
         let shapes = vec![
             (
                 Shape::Sphere {
@@ -243,21 +214,10 @@ fn dielectric_ball_matches_rtrace() {
                 },
                 d,
             ),
-            (
-                Shape::Disc {
-                    c: DVec3::ZERO,
-                    n: DVec3::Z,
-                    r: 1000.0,
-                },
-                m,
-            ),
+            (Shape::ground(1000.0), m),
         ];
-        let mut tr = TestTracer::new(env, shapes);
-        check(
-            tr.trace(ray, None, &RayState::primary()),
-            w,
-            &format!("dielectric ray {i}"),
-        );
+        let mut tr = lit.tracer(shapes);
+        check(tr.view(ray), w, &format!("dielectric ray {i}"));
     }
 }
 
@@ -287,14 +247,7 @@ fn mirror_and_glass_match_rtrace() {
         &[],
         &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1000.0],
     );
-    let mats = MaterialTable::build(&s).unwrap();
-    let sources = SourceSet::build(&s, &mats, &[(0, sp), (1, w), (2, g)]).unwrap();
-    let opts = RenderOptions::default();
-    let env = ShadeEnv {
-        materials: &mats,
-        sources: &sources,
-        opts: &opts,
-    };
+    let lit = LitScene::build(&s, &[(0, sp), (1, w), (2, g)]);
     let shapes = vec![
         (
             Shape::Sphere {
@@ -311,16 +264,9 @@ fn mirror_and_glass_match_rtrace() {
             },
             gl,
         ),
-        (
-            Shape::Disc {
-                c: DVec3::ZERO,
-                n: DVec3::Z,
-                r: 1000.0,
-            },
-            mi,
-        ),
+        (Shape::ground(1000.0), mi),
     ];
-    let mut tr = TestTracer::new(env, shapes);
+    let mut tr = lit.tracer(shapes);
     let want = [
         [65.13629, 61.73060, 57.37954],
         [65.07403, 61.68302, 57.34538],
@@ -334,10 +280,6 @@ fn mirror_and_glass_match_rtrace() {
         [0.0, 0.0, 1.0, 0.0, 0.5, 1.0],
     ]);
     for (i, (ray, w)) in views.iter().zip(want).enumerate() {
-        check(
-            tr.trace(ray, None, &RayState::primary()),
-            w,
-            &format!("mirror ray {i}"),
-        );
+        check(tr.view(ray), w, &format!("mirror ray {i}"));
     }
 }

@@ -2,10 +2,8 @@
 //! glow), against rtrace 6.0a (command in rtrace_refs.rs).
 
 use super::rtrace_refs::{check, rays};
-use super::SourceSet;
-use crate::material::testtracer::{prim, Shape, TestTracer};
-use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
 use crate::scene::SceneDescription;
+use crate::testkit::{prim, LitScene, Shape};
 use glam::DVec3;
 
 /// `void glow skyglow 0 0 4 .9 .9 1.15 0`, `skyglow source sky 0 0 4 0 0 1 180`,
@@ -43,8 +41,7 @@ fn illum_window_under_sky_matches_rtrace() {
     );
     let ground = [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1000.0];
     let g = prim(&mut s, Some(grey), "ring", "ground", &[], &ground);
-    let mats = MaterialTable::build(&s).unwrap();
-    let sources = SourceSet::build(&s, &mats, &[(u32::MAX, sky), (0, w), (1, g)]).unwrap();
+    let mut lit = LitScene::build(&s, &[(u32::MAX, sky), (0, w), (1, g)]);
     let views = rays(&[
         [0.0, 0.0, 0.5, 0.0, 0.0, 1.0],
         [0.1, 0.0, 0.5, 0.3, 0.0, 1.0],
@@ -60,15 +57,7 @@ fn illum_window_under_sky_matches_rtrace() {
         [0.6048039, 0.6048039, 0.6244568],
     ];
     for irradiance in [false, true] {
-        let opts = RenderOptions {
-            irradiance,
-            ..Default::default()
-        };
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts: &opts,
-        };
+        lit.opts.irradiance = irradiance;
         let shapes = vec![
             (
                 Shape::Quad {
@@ -76,27 +65,16 @@ fn illum_window_under_sky_matches_rtrace() {
                 },
                 win,
             ),
-            (
-                Shape::Disc {
-                    c: DVec3::ZERO,
-                    n: DVec3::Z,
-                    r: 1000.0,
-                },
-                grey,
-            ),
+            (Shape::ground(1000.0), grey),
         ];
-        let mut tr = TestTracer::new(env, shapes);
+        let mut tr = lit.tracer(shapes);
         if irradiance {
-            let c = tr.trace(&views[2], None, &RayState::primary());
+            let c = tr.view(&views[2]);
             check(c, [3.806820; 3], "illum -i");
             continue;
         }
         for (i, (ray, w)) in views.iter().zip(want).enumerate() {
-            check(
-                tr.trace(ray, None, &RayState::primary()),
-                w,
-                &format!("illum ray {i}"),
-            );
+            check(tr.view(ray), w, &format!("illum ray {i}"));
         }
     }
 }

@@ -7,7 +7,8 @@
 //! by area over their triangles (polysamp.rs).
 
 use super::{LightSource, SourceShape};
-use crate::material::{spot_out, RenderOptions};
+use crate::material::spot_out;
+use crate::raytrace::RenderOptions;
 use glam::DVec3;
 
 const FTINY: f64 = 1e-6;

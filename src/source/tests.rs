@@ -2,115 +2,10 @@
 //! scene scales, plus source visibility, spotlights and a mirror image.
 
 use super::rtrace_refs::check;
-use super::SourceSet;
-use crate::color::Color;
-use crate::material::testtracer::{prim, Shape, TestTracer};
-use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
-use crate::raytrace::Ray;
-use crate::scene::SceneDescription;
+use crate::raytrace::RenderOptions;
+use crate::testkit::{close, irradiance_opts, lamp_scene, prim, Shape, L};
 use glam::DVec3;
 use std::f64::consts::PI;
-
-pub(super) const L: f64 = 100.0;
-
-/// A scene of one light surface (primitive `ptype` with `rargs`, material
-/// `light` unless `mat` says otherwise) and the ground plane z = 0.
-pub(super) struct Setup {
-    pub scene: SceneDescription,
-    pub shapes: Vec<(Shape, usize)>,
-}
-
-pub(super) fn setup(
-    mat: (&str, &[f64]),
-    ptype: &str,
-    rargs: &[f64],
-    shape: Option<Shape>,
-) -> Setup {
-    let mut scene = SceneDescription::default();
-    let m = prim(&mut scene, None, mat.0, "lamp", &[], mat.1);
-    let s = prim(&mut scene, Some(m), ptype, "src", &[], rargs);
-    let g = prim(
-        &mut scene,
-        None,
-        "plastic",
-        "grey",
-        &[],
-        &[0.5, 0.5, 0.5, 0.0, 0.0],
-    );
-    let gp = prim(
-        &mut scene,
-        Some(g),
-        "ring",
-        "ground",
-        &[],
-        &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1e30],
-    );
-    let mut shapes = Vec::new();
-    // Surface ids are positions in `shapes`; a distant source has none.
-    if let Some(sh) = shape {
-        shapes.push((sh, m));
-    } else {
-        shapes.push((
-            Shape::Disc {
-                c: DVec3::splat(1e300),
-                n: DVec3::Z,
-                r: 0.0,
-            },
-            m,
-        ));
-    }
-    shapes.push((
-        Shape::Disc {
-            c: DVec3::ZERO,
-            n: DVec3::Z,
-            r: f64::INFINITY,
-        },
-        g,
-    ));
-    let _ = (s, gp);
-    Setup { scene, shapes }
-}
-
-impl Setup {
-    pub fn sources(&self, mats: &MaterialTable) -> SourceSet {
-        SourceSet::build(&self.scene, mats, &[(0, 1), (1, 3)]).unwrap()
-    }
-
-    /// The value of a view ray straight down onto the ground at `p`.
-    pub fn value(&self, p: DVec3, scale: f64, opts: &RenderOptions) -> Color {
-        self.mean(p, scale, opts, 1)
-    }
-
-    /// The mean over `n` samples (different random keys).
-    pub fn mean(&self, p: DVec3, scale: f64, opts: &RenderOptions, n: u32) -> Color {
-        let mats = MaterialTable::build(&self.scene).unwrap();
-        let sources = self.sources(&mats);
-        let env = ShadeEnv {
-            materials: &mats,
-            sources: &sources,
-            opts,
-        };
-        let mut tr = TestTracer::new(env, self.shapes.clone());
-        let ray = Ray::new(p + DVec3::Z * (1e-3 * scale), -DVec3::Z);
-        let mut sum = Color::ZERO;
-        for k in 0..n {
-            tr.start(crate::random::RandomKey::pixel(0, 0, 0, k));
-            sum += tr.trace(&ray, None, &RayState::primary());
-        }
-        sum / f64::from(n)
-    }
-}
-
-pub(super) fn irradiance_opts() -> RenderOptions {
-    RenderOptions {
-        irradiance: true,
-        ..Default::default()
-    }
-}
-
-pub(super) fn close(got: f64, want: f64, tol: f64, what: &str) {
-    assert!((got - want).abs() <= tol * want, "{what}: {got} vs {want}");
-}
 
 #[test]
 fn sphere_light_irradiance() {
@@ -120,7 +15,7 @@ fn sphere_light_irradiance() {
             c: DVec3::new(0.0, 0.0, h),
             r,
         };
-        let set = setup(("light", &[L, L, L]), "sphere", &[0.0, 0.0, h, r], Some(sh));
+        let set = lamp_scene(("light", &[L, L, L]), "sphere", &[0.0, 0.0, h, r], Some(sh));
         for x in [0.0, 1.0 * s, 3.0 * s] {
             // A sphere wholly above the horizon lights like a point:
             // E = pi L (r/d)^2 cos(theta), d^2 = x^2 + h^2, cos = h/d.
@@ -142,7 +37,7 @@ fn ring_light_irradiance() {
             n: -DVec3::Z,
             r: rr,
         };
-        let set = setup(
+        let set = lamp_scene(
             ("light", &[L, L, L]),
             "ring",
             &[0.0, 0.0, h, 0.0, 0.0, -1.0, 0.0, rr],
@@ -174,7 +69,7 @@ fn square_polygon_light_irradiance() {
     let (h, a) = (1.0, 0.5);
     let v = [[-a, -a, h], [-a, a, h], [a, a, h], [a, -a, h]];
     let rargs: Vec<f64> = v.iter().flatten().copied().collect();
-    let set = setup(("light", &[L, L, L]), "polygon", &rargs, None);
+    let set = lamp_scene(("light", &[L, L, L]), "polygon", &rargs, None);
     // Below the centre of a square of side 2a: four corner rectangles a x a,
     // each of form factor F = 1/(2 pi) * 2 * A/sqrt(1+A^2) atan(A/sqrt(1+A^2)),
     // A = a/h; E = pi L * 4F.
@@ -203,7 +98,7 @@ fn square_polygon_light_irradiance() {
 fn sun_source_irradiance() {
     for s in [1.0, 1e-3, 1e5] {
         let dir = DVec3::new(0.3, 0.2, 1.0).normalize();
-        let set = setup(
+        let set = lamp_scene(
             ("light", &[L, L, L]),
             "source",
             &[0.3, 0.2, 1.0, 0.533],
@@ -237,14 +132,14 @@ fn irradiance_matches_rtrace() {
         [0.5, -0.5, 1.0],
     ]
     .concat();
-    let sq = setup(("light", &[100.0; 3]), "polygon", &v, None);
+    let sq = lamp_scene(("light", &[100.0; 3]), "polygon", &v, None);
     check(sq.value(DVec3::ZERO, 1.0, &opts), [76.13641; 3], "square");
     check(
         sq.value(DVec3::new(0.7, 0.2, 0.0), 1.0, &opts),
         [42.07510; 3],
         "square off",
     );
-    let mut sun = setup(
+    let mut sun = lamp_scene(
         ("light", &[1000.0; 3]),
         "source",
         &[0.3, 0.2, 1.0, 0.533],
@@ -275,7 +170,7 @@ fn irradiance_matches_rtrace() {
         r: 0.05,
     };
     let mat: &[f64] = &[100.0, 100.0, 100.0, 60.0, 0.0, 0.0, -1.0];
-    let spot = setup(
+    let spot = lamp_scene(
         ("spotlight", mat),
         "ring",
         &[0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.05],
@@ -300,7 +195,7 @@ fn cylinder_light_irradiance() {
     let (a, d, r) = (1.0f64, 1.0f64, 0.01);
     let (p0, p1) = (DVec3::new(-a, 0.0, d), DVec3::new(a, 0.0, d));
     let rargs = [p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, r];
-    let set = setup(("light", &[L, L, L]), "cylinder", &rargs, None);
+    let set = lamp_scene(("light", &[L, L, L]), "cylinder", &rargs, None);
     let want = 2.0 * r * L / d * (a * d / (a * a + d * d) + (a / d).atan());
     let jit = RenderOptions {
         dj: 1.0,

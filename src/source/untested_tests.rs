@@ -3,34 +3,22 @@
 //! the same scenes where Radiance's answer does not hang on its running
 //! per-source hit rates.
 
-use super::tests::{close, irradiance_opts, setup, Setup, L};
-use crate::material::testtracer::{prim, Shape, TestTracer};
-use crate::material::{MaterialTable, RayState, RenderOptions, ShadeEnv, Tracer};
-use crate::raytrace::Ray;
+use crate::raytrace::{Ray, RenderOptions};
 use crate::scene::PrimIndex;
+use crate::testkit::{close, irradiance_opts, lamp_scene, prim, LampScene, LitScene, Shape, L};
 use glam::DVec3;
 use std::f64::consts::PI;
 
 /// Irradiance (the `y` of an irradiance-mode trace) at the origin, facing
 /// up, under `-dt dt`: the probe of the tests below.
-fn irradiance_at_origin(
-    mats: &MaterialTable,
-    sources: &crate::source::SourceSet,
-    shapes: &[(Shape, usize)],
-    dt: f64,
-) -> f64 {
+fn irradiance_at_origin(lit: &LitScene, shapes: &[(Shape, usize)], dt: f64) -> f64 {
     let opts = RenderOptions {
         dt,
         ..irradiance_opts()
     };
-    let env = ShadeEnv {
-        materials: mats,
-        sources,
-        opts: &opts,
-    };
-    let mut tr = TestTracer::new(env, shapes.to_vec());
+    let mut tr = lit.tracer_with(&opts, shapes.to_vec());
     let ray = Ray::new(DVec3::new(0.0, 0.0, 1e-3), -DVec3::Z);
-    tr.trace(&ray, None, &RayState::primary()).y
+    tr.view(&ray).y
 }
 
 /// Irradiance at the origin from a sphere of radiance `l` and radius 0.5
@@ -43,8 +31,8 @@ fn sphere_e(l: f64, x: f64) -> f64 {
 /// Two spheres of radiance `L` at (±2, 0, 2) over the grey ground, and a
 /// black disc of radius 0.4 at height 1 that hides whatever lies straight
 /// above the origin. Returns the scene and the second sphere's primitive.
-fn two_bright_and_a_screen() -> (Setup, PrimIndex) {
-    let mut set = setup(("light", &[L, L, L]), "sphere", &[2.0, 0.0, 2.0, 0.5], None);
+fn two_bright_and_a_screen() -> (LampScene, PrimIndex) {
+    let mut set = lamp_scene(("light", &[L, L, L]), "sphere", &[2.0, 0.0, 2.0, 0.5], None);
     set.shapes[0].0 = Shape::Sphere {
         c: DVec3::new(2.0, 0.0, 2.0),
         r: 0.5,
@@ -85,11 +73,10 @@ fn hidden_unpartitioned_source_below_threshold_adds_nothing() {
         },
         dim,
     ));
-    let mats = MaterialTable::build(&set.scene).unwrap();
     let surfaces = [(0, 1), (1, 3), (2, s2), (4, s3)];
-    let sources = crate::source::SourceSet::build(&set.scene, &mats, &surfaces).unwrap();
-    assert_eq!(sources.len(), 3);
-    let run = |dt: f64| irradiance_at_origin(&mats, &sources, &set.shapes, dt);
+    let lit = LitScene::build(&set.scene, &surfaces);
+    assert_eq!(lit.sources.len(), 3);
+    let run = |dt: f64| irradiance_at_origin(&lit, &set.shapes, dt);
     let bright = 2.0 * sphere_e(L, 2.0);
     close(run(0.0), bright, 1e-9, "dt 0: the dim one is hidden");
     close(run(0.05), bright, 1e-9, "dt .05: found hidden, dropped");
@@ -115,12 +102,10 @@ fn direct_threshold_adds_an_untested_partitioned_source_at_the_hit_rate() {
     let args: Vec<f64> = v.iter().flat_map(|p| p.to_array()).collect();
     let sq = prim(&mut set.scene, Some(dim), "polygon", "sq", &[], &args);
     set.shapes.push((Shape::Quad { v }, dim));
-    let mats = MaterialTable::build(&set.scene).unwrap();
     let surfaces = [(0, 1), (1, 3), (2, s2), (4, sq)];
-    let sources = crate::source::SourceSet::build(&set.scene, &mats, &surfaces).unwrap();
-    assert_eq!(sources.len(), 3);
-    let run =
-        |shapes: &[(Shape, usize)], dt: f64| irradiance_at_origin(&mats, &sources, shapes, dt);
+    let lit = LitScene::build(&set.scene, &surfaces);
+    assert_eq!(lit.sources.len(), 3);
+    let run = |shapes: &[(Shape, usize)], dt: f64| irradiance_at_origin(&lit, shapes, dt);
     let bright = 2.0 * sphere_e(L, 2.0);
     close(
         run(&set.shapes, 0.0),
@@ -147,7 +132,7 @@ fn blocked_single_sample_source_does_not_lower_the_untested_estimate() {
     // testing: it must not count as a miss for the untested dim one, so
     // the estimate at -dt .05 equals the exact answer of -dt 0.
     let big = 100.0 * L;
-    let mut set = setup(
+    let mut set = lamp_scene(
         ("light", &[big, big, big]),
         "sphere",
         &[2.0, 0.0, 2.0, 0.5],
@@ -185,10 +170,9 @@ fn blocked_single_sample_source_does_not_lower_the_untested_estimate() {
         black,
     ));
     surfaces.insert(1, (1, 3));
-    let mats = MaterialTable::build(&set.scene).unwrap();
-    let sources = crate::source::SourceSet::build(&set.scene, &mats, &surfaces).unwrap();
-    assert_eq!(sources.len(), 4);
-    let run = |dt: f64| irradiance_at_origin(&mats, &sources, &set.shapes, dt);
+    let lit = LitScene::build(&set.scene, &surfaces);
+    assert_eq!(lit.sources.len(), 4);
+    let run = |dt: f64| irradiance_at_origin(&lit, &set.shapes, dt);
     let want = sphere_e(L, 2.0) + sphere_e(l, 0.0) + sphere_e(l, 2.0);
     close(run(0.0), want, 1e-9, "dt 0: the big one is hidden");
     close(

@@ -2,8 +2,8 @@
 //! view of it through the library, and find Radiance's peer binaries.
 #![allow(dead_code)]
 
-use radfarm::material::RenderOptions;
 use radfarm::pict::PictParams;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{render_frame, render_frame_threads, FrameRays, FrameResult, Renderer};
 use radfarm::scene::{load_files, LoadOptions};
 use radfarm::view::View;

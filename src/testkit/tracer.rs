@@ -1,12 +1,15 @@
-//! A small reference tracer for tests: analytic spheres and discs (or
-//! planes), wired to shading exactly as the renderer's BVH tracer must be
-//! (antimatter clip check, distant sources, shadow loop, extinction).
+//! A small reference tracer for tests: analytic spheres, discs (or
+//! planes) and quadrilaterals, wired to shading exactly as the renderer's
+//! BVH tracer is (render/trace.rs: antimatter clip check, distant sources,
+//! shadow walk, extinction, direct light through `source::direct`).
 
-use super::{ray_value, shadow_transmission, RayState, ShadeEnv, SurfaceHit, Tracer};
 use crate::color::Color;
+use crate::material::ShadeEnv;
 use crate::random::RandomKey;
-use crate::raytrace::Ray;
+use crate::raytrace::{Ray, RayState, ShadeContext, SurfaceHit, Tracer};
+use crate::render::{ray_value, shadow_transmission};
 use crate::scene::PrimIndex;
+use crate::source::SourceSet;
 use glam::DVec3;
 
 /// An analytic surface with its material primitive.
@@ -28,17 +31,37 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// The ground: a disc of radius `r` (infinite: the plane) at the
+    /// origin, facing up.
+    pub fn ground(r: f64) -> Shape {
+        Shape::Disc {
+            c: DVec3::ZERO,
+            n: DVec3::Z,
+            r,
+        }
+    }
+}
+
 impl TestTracer<'_> {
     /// Starts sample `key` of a view ray.
     pub fn start(&mut self, key: RandomKey) {
         self.key = key;
         self.next_child = 0;
     }
+
+    /// The value of view ray `ray` (a primary ray from no surface).
+    pub fn view(&mut self, ray: &Ray) -> Color {
+        self.trace(ray, None, &RayState::primary())
+    }
 }
 
+/// The test tracer: surface ids are positions in `shapes`, each shape
+/// shaded by its material primitive.
 pub struct TestTracer<'a> {
     pub shapes: Vec<(Shape, PrimIndex)>,
     pub env: ShadeEnv<'a>,
+    pub sources: &'a SourceSet,
     /// Radiance of rays that escape (as a function of direction).
     pub background: fn(DVec3) -> Color,
     pub key: RandomKey,
@@ -49,10 +72,11 @@ pub struct TestTracer<'a> {
 }
 
 impl<'a> TestTracer<'a> {
-    pub fn new(env: ShadeEnv<'a>, shapes: Vec<(Shape, PrimIndex)>) -> Self {
+    pub fn new(env: ShadeEnv<'a>, sources: &'a SourceSet, shapes: Vec<(Shape, PrimIndex)>) -> Self {
         TestTracer {
             shapes,
             env,
+            sources,
             background: |_| Color::ZERO,
             key: RandomKey::pixel(0, 0, 0, 0),
             children: 0,
@@ -137,7 +161,7 @@ impl Tracer for TestTracer<'_> {
         self.next_child = 0;
         let hit = self.intersect(ray, leaving, f64::INFINITY);
         let background = (self.background)(ray.dir);
-        let col = ray_value(self, &env, ray, state, hit, background);
+        let col = ray_value(self, (&env, self.sources), ray, state, hit, background);
         self.key = saved;
         self.next_child = n + 1;
         col
@@ -145,38 +169,32 @@ impl Tracer for TestTracer<'_> {
 
     fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color {
         let env = self.env;
-        shadow_transmission(&env, ray, leaving, tmax, state, |r, l, t| {
-            self.intersect(r, l, t)
-        })
+        shadow_transmission(
+            (&env, self.sources),
+            ray,
+            leaving,
+            tmax,
+            state,
+            |r, l, t| self.intersect(r, l, t),
+        )
     }
 
     fn random(&mut self, dim: u32) -> f64 {
         self.key.get(dim)
     }
-}
 
-/// A primitive at `test.rad:<line>:1` (the line is its index + 1).
-pub fn prim(
-    scene: &mut crate::scene::SceneDescription,
-    modifier: Option<PrimIndex>,
-    ptype: &str,
-    name: &str,
-    sargs: &[&str],
-    rargs: &[f64],
-) -> PrimIndex {
-    let line = scene.primitives.len() as u32 + 1;
-    scene.primitives.push(crate::scene::Primitive {
-        modifier,
-        ptype: ptype.into(),
-        name: name.into(),
-        sargs: sargs.iter().map(|s| s.to_string()).collect(),
-        iargs: vec![],
-        rargs: rargs.to_vec(),
-        span: crate::scene::Span {
-            file: "test.rad".into(),
-            line,
-            col: 1,
-        },
-    });
-    line as usize - 1
+    /// The constant `-av` (what `-ab 0` gives).
+    fn ambient(&mut self, _: &ShadeContext, _: DVec3, reflectance: Color, _: u64) -> Color {
+        reflectance * self.env.opts.av
+    }
+
+    fn direct(
+        &mut self,
+        ctx: &ShadeContext,
+        accum: Color,
+        coef: impl FnMut(DVec3, f64) -> Color,
+    ) -> Color {
+        let (sources, opts) = (self.sources, self.env.opts);
+        crate::source::direct(ctx, accum, sources, opts, self, coef)
+    }
 }

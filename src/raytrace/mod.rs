@@ -1,4 +1,21 @@
-//! Rays and ray counters (Radiance's `RAY` and the counters of raytrace.c).
+//! Rays, ray state and the tracer (Radiance's raytrace.c and ray.h): the
+//! `RAY` as a ray ([`Ray`]) plus its bookkeeping ([`RayState`], ray types,
+//! the antimatter clip set, `rayorigin()`'s `-lr`/`-lw` limits), the
+//! shading options (renderopts.c), the hit a material is shaded at
+//! ([`ShadeContext`]), the [`Tracer`] materials trace through, and the ray
+//! counters of raytrace.c (`nrays` and friends).
+//!
+//! This is the bottom of the shading stack: it imports neither `material`
+//! nor `source`. The renderer (`render/`) implements [`Tracer`] on its BVH
+//! and wires materials, light sources and the ambient cache behind it.
+
+mod options;
+mod state;
+mod tracer;
+
+pub use options::RenderOptions;
+pub use state::{ClipSet, RayState, RayType, MAXCLIP};
+pub use tracer::{extinction, ShadeContext, SurfaceHit, Tracer};
 
 use glam::DVec3;
 
