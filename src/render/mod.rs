@@ -43,8 +43,9 @@ pub struct Renderer {
     /// [`Renderer::set_ambient`]); `None` gives the constant `-av`.
     pub ambient: Option<AmbientCalc>,
     /// Shadow rays try the blocker last met for their source first
-    /// (obstruct.rs; Radiance's SHADCACHE). Only the time changes. On
-    /// unless the environment sets `RADFARM_SHADOW_CACHE=0`.
+    /// (obstruct.rs; Radiance's SHADCACHE). Only the time changes. On by
+    /// default; [`Renderer::set_shadow_cache`] turns it off (for timing
+    /// comparisons). The library reads no environment variable for it.
     pub shadow_cache: bool,
     /// The surfaces the shadow cache may remember.
     blockers: obstruct::Blockers,
@@ -90,9 +91,15 @@ impl Renderer {
             surface_mods,
             opts,
             ambient: None,
-            shadow_cache: std::env::var_os("RADFARM_SHADOW_CACHE").is_none_or(|v| v != "0"),
+            shadow_cache: true,
             blockers,
         })
+    }
+
+    /// Turns the shadow cache (obstruct.rs) on or off; it is on unless
+    /// this is called with `false`. Pictures are the same either way.
+    pub fn set_shadow_cache(&mut self, on: bool) {
+        self.shadow_cache = on;
     }
 
     fn env(&self) -> ShadeEnv<'_> {
