@@ -27,4 +27,6 @@ pub mod raytrace;
 pub mod render;
 pub mod scene;
 pub mod source;
+#[cfg(test)]
+pub(crate) mod testkit;
 pub mod view;

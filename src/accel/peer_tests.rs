@@ -14,9 +14,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-#[path = "../../tests/common/peer.rs"]
-mod peer;
-use peer::radiance_bin;
+use crate::testkit::peer::radiance_bin;
 
 fn uniform(rng: &mut Pcg64, lo: f64, hi: f64) -> f64 {
     rng.random_range(lo..hi)

@@ -222,7 +222,7 @@ fn compile_errors_say_where_and_what() {
 
 #[test]
 fn radiances_rayinit_loads_and_its_helpers_agree() {
-    let Some(bin) = peer::radiance_bin() else {
+    let Some(bin) = crate::testkit::peer::radiance_bin() else {
         return;
     };
     let lib = bin.parent().unwrap().join("lib/rayinit.cal");
@@ -250,6 +250,3 @@ fn radiances_rayinit_loads_and_its_helpers_agree() {
         assert!(st.error.is_none(), "{e}: {:?}", st.error);
     }
 }
-
-#[path = "../../tests/common/peer.rs"]
-mod peer;

@@ -2,14 +2,15 @@
 //! view of it through the library, and find Radiance's peer binaries.
 #![allow(dead_code)]
 
-use radfarm::material::RenderOptions;
 use radfarm::pict::PictParams;
+use radfarm::raytrace::RenderOptions;
 use radfarm::render::{render_frame, render_frame_threads, FrameRays, FrameResult, Renderer};
 use radfarm::scene::{load_files, LoadOptions};
 use radfarm::view::View;
 use std::path::{Path, PathBuf};
 
 mod peer;
+#[allow(unused_imports)] // not every test binary compares with Radiance
 pub use peer::radiance_bin;
 
 /// The path of a file in the repository.
