@@ -94,8 +94,10 @@ listen_render() {
     cat "$log" >&2
     return 1
   fi
+  # The worker's own exit status is not the test: once the job is done
+  # it may lose the server before hearing so (it then says it retried).
   RADFARM_TOKEN=same-pictures "$r" worker --connect "$addr" --threads 2 \
-    --cache "$work/cache" 2> "$out.worker.log"
+    --cache "$work/cache" 2> "$out.worker.log" || echo "$1: worker exited with $?" >&2
   wait "$server"
 }
 
