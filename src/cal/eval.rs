@@ -354,9 +354,11 @@ pub(super) fn apply_lib<H: Host + ?Sized>(
             }
         }
         _ => {
-            let a = at(0, st);
-            let b = if args.len() > 1 { at(1, st) } else { 0.0 };
-            match f.apply(a, b) {
+            let mut x = [0.0; 5];
+            for (k, v) in x.iter_mut().enumerate().take(args.len()) {
+                *v = at(k, st);
+            }
+            match f.apply(&x) {
                 Some(Ok(v)) => v,
                 Some(Err(w)) => st.warn(w),
                 None => 0.0,

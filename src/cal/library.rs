@@ -1,10 +1,13 @@
 //! The library functions of Radiance's function language (calfunc.c's
 //! table: `if`, `select`, `rand`, the C math functions, `min`, `max`,
-//! `erf`, `erfc`) and the renderer's `arg(n)` (func.c): their names,
+//! `erf`, `erfc`), the renderer's `arg(n)` (func.c) and noise functions
+//! (noise3.c, in [`super::noise`]): their names,
 //! argument counts and values.
 //!
 //! A math function whose result is not finite gives 0 and a warning, as
 //! Radiance's `libfunc` does ("domain error", "range error").
+
+use super::noise;
 
 /// One library function.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +34,12 @@ pub enum LibFn {
     Erfc,
     /// `arg(n)`: the primitive's n-th real argument, `arg(0)` their count.
     Arg,
+    Noise3,
+    Noise3x,
+    Noise3y,
+    Noise3z,
+    Fnoise3,
+    Hermite,
 }
 
 /// How many arguments a function takes.
@@ -83,6 +92,12 @@ const TABLE: &[(&str, LibFn, Arity)] = &[
     ("erf", LibFn::Erf, Arity::Exactly(1)),
     ("erfc", LibFn::Erfc, Arity::Exactly(1)),
     ("arg", LibFn::Arg, Arity::Exactly(1)),
+    ("noise3", LibFn::Noise3, Arity::Exactly(3)),
+    ("noise3x", LibFn::Noise3x, Arity::Exactly(3)),
+    ("noise3y", LibFn::Noise3y, Arity::Exactly(3)),
+    ("noise3z", LibFn::Noise3z, Arity::Exactly(3)),
+    ("fnoise3", LibFn::Fnoise3, Arity::Exactly(3)),
+    ("hermite", LibFn::Hermite, Arity::Exactly(5)),
 ];
 
 impl LibFn {
@@ -108,10 +123,12 @@ impl LibFn {
         !matches!(self, LibFn::Arg)
     }
 
-    /// The value of a function of one or two numbers (`None` for `if`,
+    /// The value of a function of up to five numbers (`None` for `if`,
     /// `select`, `min`, `max` and `arg`, which the evaluator does itself).
     /// Not finite: `Err` with Radiance's warning.
-    pub fn apply(self, a: f64, b: f64) -> Option<Result<f64, &'static str>> {
+    pub fn apply(self, x: &[f64; 5]) -> Option<Result<f64, &'static str>> {
+        let (a, b) = (x[0], x[1]);
+        let p = [x[0], x[1], x[2]];
         let v = match self {
             LibFn::Rand => rand(a),
             LibFn::Floor => a.floor(),
@@ -129,6 +146,12 @@ impl LibFn {
             LibFn::Log10 => a.log10(),
             LibFn::Erf => libm::erf(a),
             LibFn::Erfc => libm::erfc(a),
+            LibFn::Noise3 => noise::noise3(p)[3],
+            LibFn::Noise3x => noise::noise3(p)[0],
+            LibFn::Noise3y => noise::noise3(p)[1],
+            LibFn::Noise3z => noise::noise3(p)[2],
+            LibFn::Fnoise3 => noise::fnoise3(p),
+            LibFn::Hermite => noise::hermite(x[0], x[1], x[2], x[3], x[4]),
             LibFn::If | LibFn::Select | LibFn::Min | LibFn::Max | LibFn::Arg => return None,
         };
         Some(if v.is_nan() {

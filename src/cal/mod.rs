@@ -15,7 +15,7 @@
 //! ```
 //!
 //! Files: `lexer` (tokens, positions), `parse` (the grammar), `library`
-//! (the built-in functions), `vars` (the ray variables and the renderer's
+//! (the built-in functions), `noise` (noise3, fnoise3, hermite), `vars` (the ray variables and the renderer's
 //! side, [`Host`]), `compile`, `eval`.
 
 mod compile;
@@ -24,9 +24,12 @@ mod eval;
 mod eval_tests;
 mod lexer;
 mod library;
+mod noise;
 mod parse;
 #[cfg(test)]
 mod parse_tests;
+#[cfg(test)]
+mod peer_tests;
 mod vars;
 
 pub use compile::Compiled;
