@@ -4,12 +4,13 @@
 
 use super::{AmbientError, FTINY};
 use crate::color::Color;
+use serde::{Deserialize, Serialize};
 
 /// The modifiers the ambient calculation is limited to or kept off
 /// (Radiance's `amblist` with `ambincl`): `-ai`/`-aI` include, `-ae`/`-aE`
 /// exclude. Switching from one kind to the other starts a new list, as
 /// Radiance does.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum AmbientList {
     /// No list: every modifier gets the ambient calculation.
     #[default]
@@ -66,7 +67,7 @@ impl AmbientList {
 }
 
 /// The ambient parameters, with rpict's defaults (`rpict -defaults`).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AmbientParams {
     /// `-ab`: ambient bounces (0: no ambient calculation, only `-av`).
     pub bounces: u32,

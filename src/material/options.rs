@@ -10,7 +10,7 @@ use crate::color::Color;
 /// `-dr` (virtual source relays through mirrors) and `-dp` (virtual source
 /// pretest density) are accepted but have no effect, since mirrors are not
 /// virtual sources yet; a mirror still shows a light when a ray sees it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RenderOptions {
     /// `-dj`: source jitter, 0 (aim at partition centres) to 1 (anywhere in
     /// the partition). Radiance's `dstrsrc`.

@@ -13,6 +13,7 @@ mod ray;
 use std::fmt;
 
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
 
 pub use options::is_view_line;
 
@@ -20,7 +21,7 @@ pub use options::is_view_line;
 const FTINY: f64 = 1e-6;
 
 /// The projection of a view (`-vt`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ViewType {
     /// `-vtv`: perspective.
     Perspective,
@@ -103,7 +104,7 @@ pub enum ViewError {
 }
 
 /// rpict's view parameters (Radiance's `VIEW`), named after their options.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct View {
     /// `-vt`: view type.
     pub vt: ViewType,
@@ -136,7 +137,7 @@ pub struct View {
 /// The image vectors [`View::setup`] derives from a view's parameters
 /// (Radiance's `hvec`, `vvec`, `hn2`, `vn2`). Only `setup` writes them, so
 /// `View { vh: 60.0, ..View::default() }` works but must be set up.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ViewFrame {
     /// Horizontal image vector.
     hvec: DVec3,
