@@ -76,7 +76,7 @@ fn run_args(
     if let Some(ai) = args.iter().position(|a| a == "-a") {
         return array(ctx, args, ai, stdin, cache, out);
     }
-    let opts = Options::parse(args).map_err(|r| usage(ctx.span, r))?;
+    let opts = Options::parse(args, ctx.span)?;
     if opts.files.is_empty() {
         let Some(input) = stdin else {
             return Err(usage(ctx.span, "no input files".into()));
@@ -177,7 +177,8 @@ struct Options {
 }
 
 impl Options {
-    fn parse(args: &[String]) -> Result<Options, String> {
+    /// The options of `args`; a stray option is a usage error at `span`.
+    fn parse(args: &[String], span: &Span) -> Result<Options, SceneError> {
         let (mut newmod, mut prefix, mut invert) = (None::<String>, None::<String>, false);
         let mut a = 0;
         while let Some(word) = args.get(a) {
@@ -206,7 +207,7 @@ impl Options {
         let xf_args = args[a..a + used].to_vec();
         a += used;
         if let Some(bad) = args.get(a).filter(|w| w.starts_with('-')) {
-            return Err(format!("command line error at \"{bad}\""));
+            return Err(usage(span, format!("command line error at \"{bad}\"")));
         }
         let reverse = (xf.sca < 0.0) != invert;
         xf.sca = xf.sca.abs();
