@@ -90,11 +90,18 @@ impl Bundle {
     /// [`Bundle::from_scene`] with load options (`-skip-unsupported`).
     pub fn from_scene_with(files: &[PathBuf], opts: &LoadOptions) -> Result<Bundle, BundleError> {
         let loaded = scene::load_files(files, opts)?;
+        Bundle::from_loaded(&loaded.scene, files)
+    }
+
+    /// Bundle a scene already loaded from `files` (its inline commands
+    /// run once, by that load): the data files are read relative to the
+    /// directory of the first file.
+    pub fn from_loaded(scene: &SceneDescription, files: &[PathBuf]) -> Result<Bundle, BundleError> {
         let base = files
             .first()
             .and_then(|f| f.parent())
             .unwrap_or(Path::new(""));
-        Bundle::from_description(&loaded.scene, base)
+        Bundle::from_description(scene, base)
     }
 
     /// Bundle a loaded scene; the data files its primitives name are read
@@ -323,9 +330,14 @@ impl Contents {
 /// inline command runs (one in the text is an error), and no file outside
 /// the text is read.
 pub fn load_unpacked(path: &Path) -> Result<Loaded, BundleError> {
+    load_unpacked_with(path, &LoadOptions::default())
+}
+
+/// [`load_unpacked`] with load options (`--skip-unsupported`).
+pub fn load_unpacked_with(path: &Path, opts: &LoadOptions) -> Result<Loaded, BundleError> {
     let bytes = std::fs::read(path).map_err(|e| BundleError::io(path, e))?;
     let text = String::from_utf8_lossy(&bytes);
     let name = path.to_string_lossy();
-    let loaded = parse_str_with(&text, &name, &LoadOptions::default(), CommandPolicy::Refuse)?;
+    let loaded = parse_str_with(&text, &name, opts, CommandPolicy::Refuse)?;
     Ok(loaded)
 }
