@@ -13,6 +13,16 @@ pub use self::formats::{
 };
 pub use self::hdr::{read_hdr, write_hdr, HdrHeader};
 
+/// The row (0 at the top) of rpict's scanline `y` (0 at the bottom) in a
+/// picture `height` rows tall, and, the same arithmetic, the scanline of a
+/// row: Radiance writes scanlines top first (`-Y height +X width`), while
+/// rpict and `pict` count y from the bottom. Every conversion between the
+/// two goes through here.
+#[inline]
+pub const fn flip_y(height: u32, y: u32) -> u32 {
+    height - 1 - y
+}
+
 /// A floating-point RGB picture. Row 0 is the top row, as in a Radiance file
 /// written `-Y height +X width`; Radiance's pixel `y` (0 at the bottom) is
 /// row `height - 1 - y`.

@@ -5,7 +5,7 @@ use super::bars::{run_bars, Picture};
 use super::sample::colors_serde;
 use super::{render_bars, scanbars, Memo, PictParams, PixelSource};
 use crate::color::Color;
-use crate::image::Image;
+use crate::image::{flip_y, Image};
 use serde::{Deserialize, Serialize};
 
 /// A rectangle of the image in rpict coordinates: columns `x0..x0+width`,
@@ -67,7 +67,7 @@ pub(super) fn paste_rows(
 ) -> u64 {
     let mut bad = 0;
     for (r, row) in pixels.chunks(width.max(1) as usize).enumerate() {
-        let irow = image.height - 1 - (y_top as usize - r);
+        let irow = flip_y(image.height as u32, y_top - r as u32) as usize;
         for (c, v) in row.iter().enumerate() {
             bad += u64::from(!v.is_finite());
             image.set(x0 as usize + c, irow, to_rgb(*v));
