@@ -8,14 +8,14 @@
 //! (image.c), `image`
 //! the picture formats (color.c, header.c), `pict` rpict's pixel sampling
 //! (rpict.c), `bundle` the expanded scene and data files a server ships
-//! to its workers, and `cli` the `render` command.
+//! to its workers, `farm` the renderer as the actor system sees it (cost
+//! maps, job set-up, transport set-up), and `cli` the `render` command.
 
 pub mod accel;
 pub mod ambient;
 pub mod bundle;
 pub mod cli;
 pub mod color;
-pub mod costmap;
 pub mod farm;
 pub mod image;
 pub mod material;

@@ -6,26 +6,36 @@
 mod common;
 
 use common::{load, view};
-use radfarm::cli::args::Switch;
-use radfarm::cli::distributed::{render_farm, EstimateBy, FarmArgs, Order, Strategy};
+use radfarm::farm::{render_farm, FarmConfig, RenderSettings, Strategy, WINDOW_ORDER_SEED};
 use radfarm::material::RenderOptions;
 use radfarm::pict::PictParams;
-use radfarm::render::{render_frame, FrameRays};
+use radfarm::render::{render_frame, seeded_frame, FrameRays};
+use radfarm::view::View;
+use radfarm_actors::{CostMeasure, WindowOrder};
 use std::sync::Arc;
 
-fn farm(strategy: Strategy, clients: u32) -> FarmArgs {
-    FarmArgs {
-        strategy: Some(strategy),
+fn farm(strategy: Strategy, clients: u32) -> FarmConfig {
+    FarmConfig {
+        strategy,
         windows: 16,
-        order: Order::Random,
+        order: WindowOrder::Random(WINDOW_ORDER_SEED),
         clients,
         client_threads: Some(2),
         estimate_rays: 5,
-        estimate_by: EstimateBy::Intersections,
-        balance: Switch::On,
-        ambient_share: Switch::On,
-        listen: Default::default(),
-        ambient_batch: 16,
+        estimate_by: CostMeasure::Intersections,
+        balance: true,
+        listen: None,
+    }
+}
+
+/// rpict's settings (`-pj .67`, ambient values shared in batches of 16)
+/// for one view at `params`.
+fn settings(view: &View, params: PictParams) -> RenderSettings {
+    RenderSettings {
+        views: vec![view.clone()],
+        pict: params,
+        jitter: 0.67,
+        ..RenderSettings::default()
     }
 }
 
@@ -57,10 +67,7 @@ fn static_and_scanbar_reproduce_the_sequential_render() {
             let out = render_farm(
                 &farm(strategy, clients),
                 vec![r.clone()],
-                vec![v.clone()],
-                params,
-                0.67,
-                None,
+                &settings(&v, params),
                 None,
             )
             .expect("farm render");
@@ -107,10 +114,7 @@ fn windows_cover_the_picture_and_stay_close_to_it() {
     let out = render_farm(
         &farm(Strategy::Window, 2),
         vec![r.clone()],
-        vec![v.clone()],
-        params,
-        0.67,
-        None,
+        &settings(&v, params),
         None,
     )
     .unwrap();
@@ -124,4 +128,39 @@ fn windows_cover_the_picture_and_stay_close_to_it() {
         c.mean_rel_error
     );
     assert_eq!(out.stats.pieces, 16);
+}
+
+#[test]
+fn the_seed_reaches_the_farms_random_numbers() {
+    let r = Arc::new(load(
+        &["scenes/cornell/cornell.rad"],
+        RenderOptions::default(),
+    ));
+    let v = view("scenes/cornell/front.vf");
+    let params = PictParams {
+        width: 48,
+        height: 48,
+        ps: 4,
+        pt: 0.05,
+    };
+    let seeded = |seed: u32| FrameRays {
+        renderer: &r,
+        view: &v,
+        width: 48,
+        height: 48,
+        jitter: 0.67,
+        frame: seeded_frame(0, seed),
+    };
+    let plain = render_frame(&seeded(0), &params, |_, _, _| {});
+    let seq = render_frame(&seeded(9), &params, |_, _, _| {});
+    assert!(seq.image != plain.image, "--seed 9 changes the picture");
+    let s = RenderSettings {
+        seed: 9,
+        ..settings(&v, params)
+    };
+    let out = render_farm(&farm(Strategy::Scanbar, 2), vec![r.clone()], &s, None).unwrap();
+    assert!(
+        out.frames[0] == seq.image,
+        "a farm render with --seed 9 is the sequential one with --seed 9"
+    );
 }

@@ -1,13 +1,12 @@
-//! The ambient options of a `render` run (rpict's `-a*`, renderopts.c) and
-//! its `-af` file (ambient.c's `setambient`: load what the file holds, then
-//! append every new value as it is made).
+//! The `-af` ambient file of a `render` run (ambient.c's `setambient`:
+//! load what the file holds, then append every new value as it is made)
+//! and the ambient figures of `--stats`.
 
-use super::args::RenderArgs;
-use super::run::RenderError;
+use super::error::RenderError;
 use super::stats::AmbientStats;
-use crate::ambient::{read_ambient_file, AmbientError, AmbientFileWriter, AmbientParams};
-use crate::color::Color;
+use crate::ambient::{read_ambient_file, AmbientError, AmbientFileWriter};
 use crate::render::Renderer;
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 /// An `-af` file being appended to while the render runs.
@@ -29,39 +28,15 @@ impl AmbientFileState {
     }
 }
 
-/// The ambient parameters of the command line (`-lw` is the weight limit
-/// the calculation shares with ray spawning).
-pub fn params(args: &RenderArgs, list: &[String]) -> Result<AmbientParams, RenderError> {
-    let mut p = AmbientParams {
-        bounces: args.ab,
-        accuracy: args.aa,
-        resolution: args.ar,
-        divisions: args.ad,
-        super_samples: args.r#as,
-        value: Color::new(args.av[0], args.av[1], args.av[2]),
-        value_weight: args.aw,
-        min_weight: args.lw,
-        ..AmbientParams::default()
-    };
-    for pair in list.chunks(2) {
-        let values: Vec<&str> = pair[1..].iter().map(String::as_str).collect();
-        p.apply(&pair[0], &values)?;
-    }
-    Ok(p)
-}
-
-/// Turns on the renderer's ambient calculation as the options say and, with
-/// `-af` (and `-ab` above 0), loads the file's records and arranges for new
-/// ones to be appended (a new file gets Radiance's header).
+/// With `-af` (and `-ab` above 0), loads the file's records into the
+/// renderer's cache and arranges for new ones to be appended (a new file
+/// gets Radiance's header, naming `scene`).
 pub fn setup(
-    renderer: &mut Renderer,
-    args: &RenderArgs,
-    list: &[String],
+    renderer: &Renderer,
+    af: Option<&Path>,
     scene: &str,
 ) -> Result<Option<AmbientFileState>, RenderError> {
-    let p = params(args, list)?;
-    renderer.set_ambient(p.clone());
-    let (Some(calc), Some(path)) = (renderer.ambient.as_ref(), args.af.as_deref()) else {
+    let (Some(calc), Some(path)) = (renderer.ambient.as_ref(), af) else {
         return Ok(None);
     };
     let path = path.to_string_lossy();

@@ -1,153 +1,34 @@
-//! Command-line arguments of `render`, in rpict's spelling.
-//!
-//! rpict's options are single-dash words (`-ab 2`, `-vp 0 0 1`, `-ps 4`),
-//! which clap does not parse as such. A first pass ([`split_args`]) takes the
-//! view options out, in order, for [`crate::view::View`] to apply as rpict
-//! does (later ones override earlier ones, `-vf` files included), and turns
-//! the other rpict words into clap's `--word` form. clap does the rest.
+//! `render`'s command line (clap), in rpict's spelling: every option
+//! rpict has, with its Radiance meaning, after [`super::words::split_args`]
+//! has taken the view and ambient options out.
 
+use super::farm_args::FarmArgs;
+use super::words::Switch;
 use clap::Parser;
 use std::path::PathBuf;
-
-/// rpict options of more than one letter that take this many values.
-/// They are rewritten from `-word` to `--word` for clap.
-const RPICT_WORDS: &[(&str, usize)] = &[
-    ("pa", 1),
-    ("ps", 1),
-    ("pt", 1),
-    ("pj", 1),
-    ("dj", 1),
-    ("ds", 1),
-    ("dt", 1),
-    ("dc", 1),
-    ("dr", 1),
-    ("dp", 1),
-    ("st", 1),
-    ("ss", 1),
-    ("lr", 1),
-    ("lw", 1),
-    ("av", 3),
-    ("ab", 1),
-    ("aa", 1),
-    ("ar", 1),
-    ("ad", 1),
-    ("as", 1),
-    ("aw", 1),
-    ("af", 1),
-];
-
-/// rpict's ambient list options: a modifier name or a file of names each.
-/// They are taken out in order (switching between include and exclude
-/// starts a new list, as in Radiance), not given to clap.
-const AMBIENT_LIST_WORDS: &[&str] = &["-ae", "-ai", "-aE", "-aI"];
-
-/// rpict's boolean switches, their clap names and defaults: `-dv` alone
-/// toggles, `-dv+` sets, `-dv-` clears, as Radiance's option parser does.
-const RPICT_SWITCHES: &[(&str, &str, bool)] = &[
-    ("dv", "dv", true),
-    ("i", "irradiance", false),
-    ("bv", "bv", true),
-];
-
-/// View options (`-v...`) and how many values each takes.
-fn view_arity(word: &str) -> Option<usize> {
-    match word {
-        "-vf" | "-vh" | "-vv" | "-vo" | "-va" | "-vs" | "-vl" => Some(1),
-        "-vp" | "-vd" | "-vu" => Some(3),
-        w if w.starts_with("-vt") && w.len() == 4 => Some(0),
-        _ => None,
-    }
-}
-
-/// The arguments split into view options (in order), ambient list options
-/// (in order) and the rest (for clap).
-#[derive(Debug, Default, PartialEq)]
-pub struct SplitArgs {
-    pub view: Vec<String>,
-    pub rest: Vec<String>,
-    /// `-ae NAME`, `-ai NAME`, `-aE FILE`, `-aI FILE`, as given.
-    pub ambient_list: Vec<String>,
-}
-
-/// Separates view options from the rest and rewrites rpict's multi-letter
-/// options into clap's long form. An option missing its values is left for
-/// the view parser or clap to report.
-pub fn split_args(args: &[String]) -> SplitArgs {
-    let mut out = SplitArgs::default();
-    let mut switches: Vec<bool> = RPICT_SWITCHES.iter().map(|s| s.2).collect();
-    let mut switched = vec![false; RPICT_SWITCHES.len()];
-    let mut i = 0;
-    while i < args.len() {
-        let a = &args[i];
-        if a == "--" {
-            out.rest.extend(args[i..].iter().cloned());
-            break;
-        }
-        if let Some(n) = view_arity(a) {
-            let end = (i + 1 + n).min(args.len());
-            out.view.extend(args[i..end].iter().cloned());
-            i = end;
-            continue;
-        }
-        if AMBIENT_LIST_WORDS.contains(&a.as_str()) {
-            let end = (i + 2).min(args.len());
-            out.ambient_list.extend(args[i..end].iter().cloned());
-            i = end;
-            continue;
-        }
-        let word = a.strip_prefix('-').filter(|w| !w.starts_with('-'));
-        if let Some(k) = word.and_then(switch_index) {
-            let w = word.unwrap_or_default();
-            switches[k] = match w.as_bytes().last() {
-                Some(b'+') => true,
-                Some(b'-') => false,
-                _ => !switches[k],
-            };
-            switched[k] = true;
-            i += 1;
-            continue;
-        }
-        match word.and_then(|w| RPICT_WORDS.iter().find(|(name, _)| *name == w)) {
-            Some((name, _)) => out.rest.push(format!("--{name}")),
-            None => out.rest.push(a.clone()),
-        }
-        i += 1;
-    }
-    for (k, (_, name, _)) in RPICT_SWITCHES.iter().enumerate() {
-        if switched[k] {
-            let v = if switches[k] { "on" } else { "off" };
-            out.rest.push(format!("--{name}={v}"));
-        }
-    }
-    out
-}
-
-/// Which switch `word` (without its dash) is, with or without `+`/`-`.
-fn switch_index(word: &str) -> Option<usize> {
-    let base = word.strip_suffix(['+', '-']).unwrap_or(word);
-    RPICT_SWITCHES.iter().position(|s| s.0 == base)
-}
-
-/// `on`/`off` values of rpict's switches.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Switch {
-    On,
-    Off,
-}
-
-impl Switch {
-    pub fn on(self) -> bool {
-        self == Switch::On
-    }
-}
 
 const VIEW_HELP: &str = "\
 rpict's options of several letters are shown above in long form (--ps, --dj,
 --irradiance=on); type them as rpict does (-ps 1, -dj .5, -i, -dv-) or long.
 Not supported: -dr and -dp (mirrors are not virtual light sources yet).
 
-Ambient modifier lists (rpict's, applied in order; switching between
-include and exclude starts a new list):
+Ambient options (rpict's, applied in the order given; later ones override;
+in the modifier lists, switching between include and exclude starts a new list):
+  -ab N           rpict -ab: ambient bounces, the diffuse interreflections
+                  computed (0, the default: indirect light is the constant -av)
+  -aa F           rpict -aa: ambient accuracy, the error allowed when
+                  interpolating cached values (default .2; 0: no cache, every
+                  diffuse hit samples a hemisphere)
+  -ar N           rpict -ar: ambient resolution; cached values are not spaced
+                  closer than the scene size over N (default 64; 0: no limit)
+  -ad N           rpict -ad: ambient divisions, hemisphere samples of a
+                  first-bounce value (default 512)
+  -as N           rpict -as: ambient super-samples, extra samples where
+                  divisions disagree (default 128)
+  -av R G B       rpict -av: ambient value, the indirect radiance beyond the
+                  last bounce, and everywhere at -ab 0 (default 0 0 0)
+  -aw N           rpict -aw: weight of -av against the running average of
+                  computed values (default 0)
   -ae MOD         no ambient calculation for surfaces of modifier MOD (-av instead)
   -ai MOD         ambient calculation only for modifiers given with -ai/-aI
   -aE FILE        as -ae for each modifier name in FILE
@@ -268,43 +149,6 @@ pub struct RenderArgs {
     #[arg(long = "lw", default_value_t = 1e-3, value_name = "F")]
     pub lw: f64,
 
-    /// rpict -ab: ambient bounces, the diffuse interreflections computed
-    /// (0: indirect light is the constant -av).
-    #[arg(long = "ab", default_value_t = 0, value_name = "N")]
-    pub ab: u32,
-
-    /// rpict -aa: ambient accuracy, the error allowed when interpolating
-    /// cached values (0: no cache, every diffuse hit samples a hemisphere).
-    #[arg(long = "aa", default_value_t = 0.2, value_name = "F")]
-    pub aa: f64,
-
-    /// rpict -ar: ambient resolution; cached values are not spaced closer
-    /// than the scene size over N (0: no limit).
-    #[arg(
-        long = "ar",
-        default_value_t = 64,
-        value_name = "N",
-        allow_hyphen_values = true
-    )]
-    pub ar: i32,
-
-    /// rpict -ad: ambient divisions, hemisphere samples of a first-bounce value.
-    #[arg(long = "ad", default_value_t = 512, value_name = "N")]
-    pub ad: u32,
-
-    /// rpict -as: ambient super-samples, extra samples where divisions disagree.
-    #[arg(long = "as", default_value_t = 128, value_name = "N")]
-    pub r#as: u32,
-
-    /// rpict -av R G B: ambient value, the indirect radiance beyond the last
-    /// bounce (and everywhere at -ab 0).
-    #[arg(long = "av", num_args = 3, value_names = ["R", "G", "B"], default_values_t = [0.0, 0.0, 0.0])]
-    pub av: Vec<f64>,
-
-    /// rpict -aw: weight of -av against the running average of computed values.
-    #[arg(long = "aw", default_value_t = 0, value_name = "N")]
-    pub aw: u32,
-
     /// rpict -af: ambient file; its values (Radiance's format, ours or
     /// rpict's) are loaded before rendering and new ones appended (with
     /// -ab above 0; a truncated last record is dropped with a warning).
@@ -356,12 +200,14 @@ pub struct RenderArgs {
     pub cost_map: Option<std::path::PathBuf>,
 
     #[command(flatten)]
-    pub farm: super::distributed::FarmArgs,
+    pub farm: FarmArgs,
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ambient::AmbientParams;
+    use crate::cli::words::{apply_ambient, split_args};
 
     fn s(v: &[&str]) -> Vec<String> {
         v.iter().map(|x| x.to_string()).collect()
@@ -378,18 +224,45 @@ mod tests {
 
     #[test]
     fn ambient_options_in_rpicts_spelling() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("f.txt");
+        std::fs::write(&f, "wall floor\n").unwrap();
+        let f = f.display().to_string();
         let a = split_args(&s(&[
-            "-ab", "2", "-ae", "glass", "-aa", ".1", "-aI", "f.txt", "-af", "x.amb",
+            "-ab", "2", "-ae", "glass", "-aa", ".1", "-aI", &f, "-af", "x.amb",
         ]));
-        assert_eq!(a.ambient_list, s(&["-ae", "glass", "-aI", "f.txt"]));
-        assert_eq!(a.rest, s(&["--ab", "2", "--aa", ".1", "--af", "x.amb"]));
+        assert_eq!(
+            a.ambient,
+            s(&["-ab", "2", "-ae", "glass", "-aa", ".1", "-aI", &f])
+        );
+        assert_eq!(a.rest, s(&["--af", "x.amb"]));
+        let mut p = AmbientParams::default();
+        apply_ambient(&mut p, &a.ambient).unwrap();
+        assert_eq!(
+            (
+                p.bounces,
+                p.accuracy,
+                p.resolution,
+                p.divisions,
+                p.super_samples,
+                p.value_weight
+            ),
+            (2, 0.1, 64, 512, 128, 0)
+        );
+        assert!(p.list.applies_to("wall") && !p.list.applies_to("glass"));
         let mut argv = s(&["render", "a.rad"]);
         argv.extend(a.rest);
         let r = RenderArgs::try_parse_from(&argv).unwrap();
-        assert_eq!(
-            (r.ab, r.aa, r.ar, r.ad, r.r#as, r.aw),
-            (2, 0.1, 64, 512, 128, 0)
-        );
         assert_eq!(r.af.as_deref(), Some(std::path::Path::new("x.amb")));
+    }
+
+    #[test]
+    fn later_ambient_options_override_earlier_ones() {
+        let a = split_args(&s(&["-ab", "1", "-av", ".1", ".2", ".3", "-ab", "3"]));
+        let mut p = AmbientParams::default();
+        apply_ambient(&mut p, &a.ambient).unwrap();
+        assert_eq!((p.bounces, p.value.y), (3, 0.2));
+        let e = apply_ambient(&mut p, &s(&["-av", "1"])).unwrap_err();
+        assert_eq!(e.to_string(), "bad ambient option -av: takes 3 value(s)");
     }
 }

@@ -4,6 +4,7 @@
 //! The exit status says whether the given tolerances hold: 0 when they do
 //! (or none were given), 1 when one does not, 2 on bad input.
 
+use super::error::RenderError;
 use crate::image::compare::{compare, relative_error_map, Comparison};
 use crate::image::{read_hdr_file, Image, ImageError};
 use clap::Parser;
@@ -35,10 +36,13 @@ pub struct CompareArgs {
     pub max: Option<f64>,
 }
 
-fn read(path: &Path) -> Result<Image, String> {
+fn read(path: &Path) -> Result<Image, RenderError> {
     read_hdr_file(path)
         .map(|(img, _)| img)
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|source| RenderError::Picture {
+            path: path.to_path_buf(),
+            source,
+        })
 }
 
 /// The report printed on standard output, one figure a line.

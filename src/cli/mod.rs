@@ -1,20 +1,30 @@
 //! The `render` command line (Radiance's rpict, with rad's habit of taking
 //! scene files directly): options in rpict's spelling, output by extension.
+//!
+//! Files, each importing only files after it here (no two import each
+//! other): `run` (one render) → `settings` (the typed settings, made once),
+//! `ambient` (`-af`), `output`, `farm_args` (`--strategy` and `--listen`
+//! options, mapped to the farm's configuration) → `args` (clap) → `words`
+//! (rpict's option words), `stats`, `error`. `worker`, `simulate` and
+//! `compare` are the other subcommands.
 
 mod ambient;
 pub mod args;
 pub mod compare;
-pub mod distributed;
-mod listen;
+mod error;
+pub mod farm_args;
 mod output;
 mod run;
-mod setup;
+mod settings;
 pub mod simulate;
 mod stats;
+pub mod words;
 mod worker;
 
-pub use args::{split_args, RenderArgs};
+pub use args::RenderArgs;
+pub use error::RenderError;
 pub use stats::{process_cpu_seconds, RenderStats};
+pub use words::{split_args, SplitArgs, Switch};
 
 use clap::Parser;
 
@@ -34,7 +44,7 @@ pub fn run_with(argv: &[String]) -> i32 {
     }
     let split = split_args(argv.get(1..).unwrap_or(&[]));
     let mut clap_argv = vec![argv.first().cloned().unwrap_or_else(|| "render".into())];
-    clap_argv.extend(split.rest);
+    clap_argv.extend(split.rest.iter().cloned());
     let args = match RenderArgs::try_parse_from(&clap_argv) {
         Ok(a) => a,
         Err(e) => {
@@ -42,7 +52,7 @@ pub fn run_with(argv: &[String]) -> i32 {
             return if e.use_stderr() { 2 } else { 0 };
         }
     };
-    match run::render(&args, &split.view, &split.ambient_list) {
+    match run::render(&args, &split) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("render: {e}");

@@ -2,7 +2,7 @@
 //! standard output for `-o -` or none, and one file per frame of a view
 //! sequence through a printf-style pattern (`frame%03d.hdr`), as ranimate.
 
-use super::run::RenderError;
+use super::error::RenderError;
 use crate::image::{self, Image};
 use std::path::{Path, PathBuf};
 
@@ -16,17 +16,16 @@ pub fn frame_paths(
         return Ok(vec![out.map(Path::to_path_buf)]);
     }
     let Some(pattern) = out.and_then(Path::to_str) else {
-        return Err(RenderError::Usage(format!(
-            "{frames} frames need -o with a frame number pattern such as frame%03d.hdr"
-        )));
+        return Err(RenderError::FramesNeedPattern { frames });
     };
     (0..frames)
         .map(|n| {
-            expand(pattern, n + 1).map(|p| Some(PathBuf::from(p))).ok_or_else(|| {
-                RenderError::Usage(format!(
-                    "-o \"{pattern}\" has no frame number pattern such as %03d (needed for {frames} frames)"
-                ))
-            })
+            expand(pattern, n + 1)
+                .map(|p| Some(PathBuf::from(p)))
+                .ok_or_else(|| RenderError::NoFramePattern {
+                    pattern: pattern.to_string(),
+                    frames,
+                })
         })
         .collect()
 }

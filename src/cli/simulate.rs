@@ -23,9 +23,8 @@
 //! each bar's exact cost; each partition without and with (`+lb`) load
 //! balancing.
 
-use super::distributed::Order;
-use crate::costmap::CostMapFile;
-use crate::farm::actor_bars;
+use super::farm_args::Order;
+use crate::farm::{actor_bars, CostMapError, CostMapFile};
 use crate::pict::PictParams;
 use clap::Parser;
 use radfarm_actors::layout::uniform_windows;
@@ -51,7 +50,7 @@ pub struct SimulateArgs {
     pub windows: Vec<u32>,
     /// Orders the window strategy serves its windows in (several allowed).
     #[arg(long, value_delimiter = ',', default_value = "backward,forward")]
-    pub order: Vec<super::distributed::Order>,
+    pub order: Vec<Order>,
     /// Pieces a client asks for beyond one per worker (as the real
     /// client's prefetch).
     #[arg(long, default_value_t = 1)]
@@ -177,7 +176,7 @@ pub fn run(argv: &[String]) -> i32 {
         };
         let mut partitions = vec![("static-uniform".to_string(), vec![1.0; bars.len()])];
         for e in &file.estimates {
-            let name = format!("static-{}{}", e.rays_per_bar, &e.by[..1]);
+            let name = format!("static-{}", e.short_name());
             partitions.push((name, e.costs.clone()));
         }
         partitions.push(("static-optimum".to_string(), exact.clone()));
@@ -273,17 +272,20 @@ fn window_costs(
     height: u32,
     scale: f64,
     per_ray: Option<f64>,
-) -> Result<MeasuredWindows, String> {
+) -> Result<MeasuredWindows, CostMapError> {
     let file = CostMapFile::read(path)?;
-    let at = path.display();
+    let path = path.to_path_buf();
     let Some(windows) = file.windows else {
-        return Err(format!("{at}: not the cost map of a window render"));
+        return Err(CostMapError::NotWindows { path });
     };
     if (file.width, file.height) != (width, height) {
-        return Err(format!(
-            "{at}: a {}x{} picture, the sequential map is {width}x{height}",
-            file.width, file.height
-        ));
+        return Err(CostMapError::OtherPicture {
+            path,
+            found_width: file.width,
+            found_height: file.height,
+            width,
+            height,
+        });
     }
     let cost: HashMap<Rect, f64> = file
         .pieces
@@ -304,17 +306,22 @@ fn window_costs(
         || layout.len() != cost.len()
         || layout.iter().any(|r| !cost.contains_key(r))
     {
-        return Err(format!(
-            "{at}: its pieces are not the {windows} windows of a {width}x{height} picture"
-        ));
+        return Err(CostMapError::NotTheWindows {
+            path,
+            windows,
+            width,
+            height,
+        });
     }
     Ok(MeasuredWindows { windows, cost })
 }
 
+/// The actors' window order and its letter in a row's name.
 fn window_order(o: Order) -> (WindowOrder, &'static str) {
-    match o {
-        Order::Backward => (WindowOrder::Backward, "b"),
-        Order::Forward => (WindowOrder::Forward, "f"),
-        Order::Random => (WindowOrder::Random(0x5eed), "r"),
-    }
+    let letter = match o {
+        Order::Backward => "b",
+        Order::Forward => "f",
+        Order::Random => "r",
+    };
+    (o.window_order(), letter)
 }

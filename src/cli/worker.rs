@@ -5,19 +5,13 @@
 //! server shuts it down. rpiece's counterpart is one `rpiece` process per
 //! host; here the server hands out the pieces.
 
-use super::setup::JobSetup;
-use crate::farm::FarmRenderer;
+use super::error::RenderError;
+use super::farm_args::{secs, socket_addr};
+use crate::farm::{transport_config, JobSetup};
 use clap::Parser;
-use radfarm_actors::remote::{
-    run_worker, Directory, NodeId, Secret, TransportConfig, WorkerConfig,
-};
-use radfarm_actors::{
-    BarSpan, ClientConfig, CostMeasure, Piece, PieceError, PieceIo, PieceOutput, PieceRenderer,
-    SharedLine,
-};
-use std::path::PathBuf;
-use std::sync::Arc;
-use std::time::Duration;
+use radfarm_actors::remote::{run_worker, Directory, NodeId, Secret, WorkerConfig};
+use radfarm_actors::ClientConfig;
+use std::path::{Path, PathBuf};
 
 /// `render worker`: renders pieces for a server started with `--listen`.
 #[derive(Debug, Parser)]
@@ -42,47 +36,24 @@ pub struct WorkerArgs {
     /// Seconds of silence after which the server is taken as gone.
     #[arg(long, default_value_t = 3.0, value_name = "SECS", hide = true)]
     pub heartbeat_timeout: f64,
+    #[command(flatten)]
+    pub hooks: TestHooks,
+}
+
+/// Switches for tests only (`--features test-hooks`, which `cargo test`
+/// turns on): not in a release build.
+#[cfg(feature = "test-hooks")]
+#[derive(Debug, clap::Args)]
+pub struct TestHooks {
     /// Milliseconds added to every piece, so tests can act mid-render.
     #[arg(long, default_value_t = 0, value_name = "MS", hide = true)]
     pub slow_pieces: u64,
 }
 
-/// A renderer whose pieces take `delay` longer (`--slow-pieces`).
-struct Slowed {
-    inner: Arc<FarmRenderer>,
-    delay: Duration,
-}
-
-impl PieceRenderer for Slowed {
-    type Ambient = <FarmRenderer as PieceRenderer>::Ambient;
-
-    fn render(
-        &self,
-        piece: &Piece,
-        io: &mut dyn PieceIo<Self::Ambient>,
-    ) -> Result<PieceOutput, PieceError> {
-        std::thread::sleep(self.delay);
-        self.inner.render(piece, io)
-    }
-
-    fn reconcile(
-        &self,
-        piece: &Piece,
-        line: &SharedLine,
-        output: PieceOutput,
-        io: &mut dyn PieceIo<Self::Ambient>,
-    ) -> Result<PieceOutput, PieceError> {
-        self.inner.reconcile(piece, line, output, io)
-    }
-
-    fn estimate_cost(&self, frame: u32, bars: &[BarSpan], k: u32, by: CostMeasure) -> Vec<f64> {
-        self.inner.estimate_cost(frame, bars, k, by)
-    }
-
-    fn add_ambient(&self, records: &[Self::Ambient]) {
-        self.inner.add_ambient(records)
-    }
-}
+/// Switches for tests only: none in this build.
+#[cfg(not(feature = "test-hooks"))]
+#[derive(Debug, clap::Args)]
+pub struct TestHooks {}
 
 fn host_name() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname")
@@ -110,29 +81,23 @@ pub fn run(argv: &[String]) -> i32 {
     }
 }
 
-fn work(args: &WorkerArgs) -> Result<(), String> {
-    use std::net::ToSocketAddrs;
-    let bad = |why: String| format!("bad --connect address \"{}\": {why}", args.connect);
-    let resolved = args
-        .connect
-        .to_socket_addrs()
-        .map_err(|e| bad(e.to_string()))?;
-    if resolved.count() == 0 {
-        return Err(bad("it resolves to no address".into()));
-    }
-    let secret = Secret::from_env_or_file(args.token_file.as_deref()).map_err(|e| e.to_string())?;
+fn work(args: &WorkerArgs) -> Result<(), RenderError> {
+    socket_addr("--connect", &args.connect)?;
+    let secret = Secret::from_env_or_file(args.token_file.as_deref())?;
     let name = args
         .name
         .clone()
         .unwrap_or_else(|| format!("{}-{}", host_name(), std::process::id()));
-    let mut transport =
-        TransportConfig::new(NodeId::new(name.clone()), secret, Directory::worker());
-    transport.queue = 4096;
-    transport.heartbeat_timeout = secs(args.heartbeat_timeout, "--heartbeat-timeout")?;
-    transport.heartbeat_interval = (transport.heartbeat_timeout / 6).max(Duration::from_millis(50));
+    let heartbeat = secs(args.heartbeat_timeout, "--heartbeat-timeout")?;
+    let transport = transport_config(
+        NodeId::new(name.clone()),
+        secret,
+        Directory::worker(),
+        heartbeat,
+    );
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get() as u32);
     let client = ClientConfig {
-        name: name.clone(),
+        name,
         threads: args.threads.unwrap_or(cores).max(1),
         ..ClientConfig::default()
     };
@@ -140,25 +105,45 @@ fn work(args: &WorkerArgs) -> Result<(), String> {
         Some(c) => c.clone(),
         None => std::env::temp_dir().join("radfarm-cache"),
     };
-    std::fs::create_dir_all(&cache)
-        .map_err(|e| format!("cannot create the cache \"{}\": {e}", cache.display()))?;
+    std::fs::create_dir_all(&cache).map_err(|source| RenderError::CacheDir {
+        path: cache.clone(),
+        source,
+    })?;
     let cfg = WorkerConfig::new(transport, client);
-    let delay = Duration::from_millis(args.slow_pieces);
-    let make = |bytes: &[u8]| {
-        let inner = JobSetup::from_bytes(bytes)?.renderer(&cache)?;
-        Ok(Arc::new(Slowed { inner, delay }))
-    };
     let notice = |s: &str| eprintln!("render worker: {s}");
-    run_worker(&args.connect, cfg, make, notice)
-        .map(|_| ())
-        .map_err(|e| e.to_string())
+    run_worker(&args.connect, cfg, renderer_maker(args, &cache), notice)?;
+    Ok(())
 }
 
-/// A duration of `v` seconds, refused if not positive and finite.
-pub fn secs(v: f64, what: &str) -> Result<Duration, String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(Duration::from_secs_f64(v))
-    } else {
-        Err(format!("{what} {v} must be a positive number of seconds"))
+/// What turns a server's setup into this worker's renderer (the actors
+/// take the reason it cannot as text).
+#[cfg(not(feature = "test-hooks"))]
+fn renderer_maker<'a>(
+    _args: &WorkerArgs,
+    cache: &'a Path,
+) -> impl FnMut(&[u8]) -> Result<std::sync::Arc<crate::farm::FarmRenderer>, String> + 'a {
+    move |bytes: &[u8]| setup_renderer(bytes, cache).map_err(|e| e.to_string())
+}
+
+/// What turns a server's setup into this worker's renderer, its pieces
+/// held `--slow-pieces` longer (the actors take the reason it cannot as
+/// text).
+#[cfg(feature = "test-hooks")]
+fn renderer_maker<'a>(
+    args: &WorkerArgs,
+    cache: &'a Path,
+) -> impl FnMut(&[u8]) -> Result<std::sync::Arc<crate::farm::Slowed>, String> + 'a {
+    let delay = std::time::Duration::from_millis(args.hooks.slow_pieces);
+    move |bytes: &[u8]| {
+        let inner = setup_renderer(bytes, cache).map_err(|e| e.to_string())?;
+        Ok(std::sync::Arc::new(crate::farm::Slowed { inner, delay }))
     }
+}
+
+/// The renderer of the setup a server sent, its bundle unpacked in `cache`.
+fn setup_renderer(
+    bytes: &[u8],
+    cache: &Path,
+) -> Result<std::sync::Arc<crate::farm::FarmRenderer>, crate::farm::FarmError> {
+    JobSetup::from_bytes(bytes)?.renderer(cache)
 }

@@ -10,17 +10,17 @@
 //! more primary rays than its pixels cost in the sequential render, and
 //! only a window render can say how many. Times are the rendering thread's
 //! CPU seconds, so a map made on a loaded machine still says what an idle
-//! one would take.
+//! one would take. (No Radiance part: Radiance's rpiece does not measure.)
 
+use super::CostMapError;
 use crate::color::Color;
-use crate::pict::PictParams;
+use crate::image::flip_y;
 use crate::pict::{PixelSource, SourceRegion};
-use crate::raytrace::{peek_counts, take_counts};
-use crate::render::Renderer;
-use crate::view::View;
-use radfarm_actors::{CostMeasure, PieceRenderer};
+use crate::raytrace::peek_counts;
+use radfarm_actors::CostMeasure;
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, Mutex};
+use std::path::Path;
+use std::sync::Mutex;
 
 /// A cost map file: rays per pixel (row 0 at the top) and the seconds one
 /// ray took in the render that made it.
@@ -63,9 +63,48 @@ pub struct PieceCost {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BarEstimate {
     pub rays_per_bar: u32,
-    /// `rays` or `intersections`.
-    pub by: String,
+    /// What was counted; `"rays"` or `"intersections"` in the file.
+    #[serde(with = "measure_name")]
+    pub by: CostMeasure,
     pub costs: Vec<f64>,
+}
+
+/// A [`CostMeasure`] as a cost map file names it.
+mod measure_name {
+    use radfarm_actors::CostMeasure;
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    pub fn name(m: CostMeasure) -> &'static str {
+        match m {
+            CostMeasure::Rays => "rays",
+            CostMeasure::Intersections => "intersections",
+        }
+    }
+
+    pub fn serialize<S: Serializer>(m: &CostMeasure, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(name(*m))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<CostMeasure, D::Error> {
+        let text = String::deserialize(d)?;
+        match text.as_str() {
+            "rays" => Ok(CostMeasure::Rays),
+            "intersections" => Ok(CostMeasure::Intersections),
+            other => Err(D::Error::unknown_variant(other, &["rays", "intersections"])),
+        }
+    }
+}
+
+impl BarEstimate {
+    /// The estimate's short name in `render simulate`'s rows: rays per bar
+    /// and `r` (rays) or `i` (intersections), as `5r`.
+    pub fn short_name(&self) -> String {
+        let letter = match self.by {
+            CostMeasure::Rays => 'r',
+            CostMeasure::Intersections => 'i',
+        };
+        format!("{}{letter}", self.rays_per_bar)
+    }
 }
 
 impl PieceCost {
@@ -97,49 +136,27 @@ impl CostMapFile {
     }
 
     /// Reads a cost map written by `render --cost-map`.
-    pub fn read(path: &std::path::Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let map: CostMapFile = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not a cost map: {e}", path.display()))?;
+    pub fn read(path: &Path) -> Result<Self, CostMapError> {
+        let path_buf = || path.to_path_buf();
+        let text = std::fs::read_to_string(path).map_err(|source| CostMapError::Read {
+            path: path_buf(),
+            source,
+        })?;
+        let map: CostMapFile =
+            serde_json::from_str(&text).map_err(|source| CostMapError::Parse {
+                path: path_buf(),
+                source,
+            })?;
         if map.rays.len() != map.width as usize * map.height as usize {
-            return Err(format!(
-                "{}: {} costs for a {}x{} map",
-                path.display(),
-                map.rays.len(),
-                map.width,
-                map.height
-            ));
+            return Err(CostMapError::Size {
+                path: path_buf(),
+                costs: map.rays.len(),
+                width: map.width,
+                height: map.height,
+            });
         }
         Ok(map)
     }
-}
-
-/// The `static` estimates of every scanbar of one view (5 and 20 rays per
-/// bar, counted as rays and as intersections), as a cost map stores them.
-pub fn bar_estimates(
-    renderer: &Arc<Renderer>,
-    view: &View,
-    params: PictParams,
-    jitter: f64,
-) -> Vec<BarEstimate> {
-    let _ = take_counts();
-    let farm = crate::farm::FarmRenderer::new(renderer.clone(), vec![view.clone()], params, jitter);
-    let bars = crate::farm::actor_bars(&params);
-    let mut out = Vec::new();
-    for k in [5, 20] {
-        for (by, name) in [
-            (CostMeasure::Rays, "rays"),
-            (CostMeasure::Intersections, "intersections"),
-        ] {
-            let costs = farm.estimate_cost(0, &bars, k, by);
-            out.push(BarEstimate {
-                rays_per_bar: k,
-                by: name.into(),
-                costs,
-            });
-        }
-    }
-    out
 }
 
 /// CPU seconds this thread has run (`CLOCK_THREAD_CPUTIME_ID`).
@@ -176,7 +193,7 @@ impl PixelCosts {
 
     /// `spent` rays more for pixel (x, y) (rpict's y, from the bottom).
     fn add(&self, x: u32, y: u32, spent: u64) {
-        let row = (self.height - 1 - y) as usize;
+        let row = flip_y(self.height, y) as usize;
         let mut rays = self.rays.lock().unwrap_or_else(|e| e.into_inner());
         let cell = &mut rays[row * self.width as usize + x as usize];
         *cell = cell.saturating_add(spent.min(u64::from(u32::MAX)) as u32);
@@ -234,5 +251,37 @@ impl<S: PixelSource> PixelSource for CostRecorder<'_, S> {
 
     fn draw_sources(&self, region: &mut SourceRegion<'_>) {
         self.inner.draw_sources(region);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn estimates_are_named_as_before() {
+        let e = BarEstimate {
+            rays_per_bar: 20,
+            by: CostMeasure::Intersections,
+            costs: vec![1.0],
+        };
+        let json = serde_json::to_string(&e).unwrap();
+        assert_eq!(
+            json,
+            r#"{"rays_per_bar":20,"by":"intersections","costs":[1.0]}"#
+        );
+        let back: BarEstimate = serde_json::from_str(&json).unwrap();
+        assert_eq!((back, e.short_name()), (e, "20i".to_string()));
+        let old = r#"{"rays_per_bar":5,"by":"rays","costs":[]}"#;
+        let rays: BarEstimate = serde_json::from_str(old).unwrap();
+        assert_eq!(
+            (rays.by, rays.short_name().as_str()),
+            (CostMeasure::Rays, "5r")
+        );
+        for bad in [r#""""#, r#""x""#] {
+            let text = format!(r#"{{"rays_per_bar":5,"by":{bad},"costs":[]}}"#);
+            let e = serde_json::from_str::<BarEstimate>(&text).unwrap_err();
+            assert!(e.to_string().starts_with("unknown variant"), "{e}");
+        }
     }
 }
