@@ -1,12 +1,14 @@
 //! The `render` command line (Radiance's rpict, with rad's habit of taking
 //! scene files directly): options in rpict's spelling, output by extension.
 //!
-//! Files, each importing only files after it here (no two import each
-//! other): `run` (one render) → `settings` (the typed settings, made once),
-//! `ambient` (`-af`), `output`, `farm_args` (`--strategy` and `--listen`
-//! options, mapped to the farm's configuration) → `args` (clap) → `words`
-//! (rpict's option words), `stats`, `error`. `worker`, `simulate` and
-//! `compare` are the other subcommands.
+//! Files, and the cli files each imports (a tree: no two import each
+//! other): `run` (one render: `settings`, `ambient`, `output`, `farm_args`,
+//! `args`, `words`, `stats`, `error`); `settings` (the typed settings, made
+//! once: `args`, `words`, `error`); `args` (clap: `farm_args`, `words`);
+//! `farm_args` (`--strategy` and `--listen`, mapped to the farm's
+//! configuration: `words`, `error`); `ambient` (`-af`: `stats`, `error`);
+//! `output` and `compare` (`error`); `worker` (`farm_args`, `error`);
+//! `simulate` (`farm_args`); `words`, `stats` and `error` import none.
 
 mod ambient;
 pub mod args;
