@@ -363,3 +363,45 @@ fn a_cost_map_of_a_farm_render_needs_one_window_client_on_one_thread() {
         "render: --cost-map with --strategy needs --strategy window, one frame, --clients 1 and --client-threads 1\n"
     );
 }
+
+#[test]
+fn radfarm_shadow_cache_0_turns_the_cache_off_and_changes_no_picture() {
+    let mut seen = Vec::new();
+    for (env, name) in [(None, "on"), (Some("0"), "off")] {
+        let (out, stats) = (
+            tmp(&format!("sc-{name}.hdr")),
+            tmp(&format!("sc-{name}.json")),
+        );
+        let mut args = CORNELL.to_vec();
+        let (o, s) = (out.to_str().unwrap(), stats.to_str().unwrap());
+        args.extend([
+            "-x",
+            "32",
+            "-y",
+            "32",
+            "--threads",
+            "1",
+            "-o",
+            o,
+            "--stats",
+            s,
+        ]);
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_render"));
+        cmd.args(&args).current_dir(env!("CARGO_MANIFEST_DIR"));
+        match env {
+            Some(v) => cmd.env("RADFARM_SHADOW_CACHE", v),
+            None => cmd.env_remove("RADFARM_SHADOW_CACHE"),
+        };
+        let r = cmd.output().unwrap();
+        assert!(r.status.success(), "{}", stderr(&r));
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+        seen.push((
+            json["shadow_cache"]["checks"].as_u64().unwrap(),
+            std::fs::read(&out).unwrap(),
+        ));
+    }
+    assert!(seen[0].0 > 0, "the cache is on by default");
+    assert_eq!(seen[1].0, 0, "RADFARM_SHADOW_CACHE=0 turns it off");
+    assert!(seen[0].1 == seen[1].1, "the pictures are the same");
+}

@@ -1,20 +1,32 @@
 //! The `render` command line (Radiance's rpict, with rad's habit of taking
 //! scene files directly): options in rpict's spelling, output by extension.
+//!
+//! Files, and the cli files each imports (a tree: no two import each
+//! other): `run` (one render: `settings`, `ambient`, `output`, `farm_args`,
+//! `args`, `words`, `stats`, `error`); `settings` (the typed settings, made
+//! once: `args`, `words`, `error`); `args` (clap: `farm_args`, `words`);
+//! `farm_args` (`--strategy` and `--listen`, mapped to the farm's
+//! configuration: `words`, `error`); `ambient` (`-af`: `stats`, `error`);
+//! `output` and `compare` (`error`); `worker` (`farm_args`, `error`);
+//! `simulate` (`farm_args`); `words`, `stats` and `error` import none.
 
 mod ambient;
 pub mod args;
 pub mod compare;
-pub mod distributed;
-mod listen;
+mod error;
+pub mod farm_args;
 mod output;
 mod run;
-mod setup;
+mod settings;
 pub mod simulate;
 mod stats;
+pub mod words;
 mod worker;
 
-pub use args::{split_args, RenderArgs};
+pub use args::RenderArgs;
+pub use error::RenderError;
 pub use stats::{process_cpu_seconds, RenderStats};
+pub use words::{split_args, SplitArgs, Switch};
 
 use clap::Parser;
 
@@ -34,7 +46,7 @@ pub fn run_with(argv: &[String]) -> i32 {
     }
     let split = split_args(argv.get(1..).unwrap_or(&[]));
     let mut clap_argv = vec![argv.first().cloned().unwrap_or_else(|| "render".into())];
-    clap_argv.extend(split.rest);
+    clap_argv.extend(split.rest.iter().cloned());
     let args = match RenderArgs::try_parse_from(&clap_argv) {
         Ok(a) => a,
         Err(e) => {
@@ -42,7 +54,7 @@ pub fn run_with(argv: &[String]) -> i32 {
             return if e.use_stderr() { 2 } else { 0 };
         }
     };
-    match run::render(&args, &split.view, &split.ambient_list) {
+    match run::render(&args, &split) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("render: {e}");
