@@ -52,7 +52,20 @@ struct Parser<'a> {
 
 type Parsed<T> = Result<T, CalError>;
 
-impl Parser<'_> {
+impl<'a> Parser<'a> {
+    /// A parser at the first token of `text`.
+    fn start(text: &'a str, file: &str) -> Parsed<Parser<'a>> {
+        let mut p = Parser {
+            lx: Lexer::new(text),
+            file: Arc::from(file),
+            tok: Tok::End,
+            at: Pos::default(),
+            depth: 0,
+        };
+        p.advance()?;
+        Ok(p)
+    }
+
     fn err(&self, at: Pos, kind: CalErrorKind) -> CalError {
         CalError::at(&self.file, at, kind)
     }
@@ -214,14 +227,7 @@ impl Parser<'_> {
 
 /// Every definition of a text, in order; `file` names it in errors.
 pub fn parse_defs(text: &str, file: &str) -> Result<Vec<Def>, CalError> {
-    let mut p = Parser {
-        lx: Lexer::new(text),
-        file: Arc::from(file),
-        tok: Tok::End,
-        at: Pos::default(),
-        depth: 0,
-    };
-    p.advance()?;
+    let mut p = Parser::start(text, file)?;
     let mut defs = Vec::new();
     while p.tok != Tok::End {
         if p.is(';') {
@@ -239,14 +245,7 @@ pub fn parse_defs(text: &str, file: &str) -> Result<Vec<Def>, CalError> {
 /// One expression filling the whole text (a string argument of a pattern,
 /// such as `skybright` or `A1*Dx`).
 pub fn parse_expr(text: &str, file: &str) -> Result<Expr, CalError> {
-    let mut p = Parser {
-        lx: Lexer::new(text),
-        file: Arc::from(file),
-        tok: Tok::End,
-        at: Pos::default(),
-        depth: 0,
-    };
-    p.advance()?;
+    let mut p = Parser::start(text, file)?;
     let e = p.e1()?;
     if p.tok != Tok::End {
         return Err(p.err(p.at, CalErrorKind::Syntax("unexpected character")));

@@ -24,9 +24,9 @@ mod jitter_tests;
 mod polygon_tests;
 mod polysamp;
 #[cfg(test)]
-mod rtrace_refs;
+mod rtrace_refs_tests;
 #[cfg(test)]
-mod rtrace_sky;
+mod rtrace_sky_tests;
 mod sample;
 mod shape;
 #[cfg(test)]

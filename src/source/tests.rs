@@ -1,7 +1,7 @@
 //! Direct lighting against closed-form irradiance (`-i` mode), at several
 //! scene scales, plus source visibility, spotlights and a mirror image.
 
-use super::rtrace_refs::check;
+use super::rtrace_refs_tests::check;
 use crate::raytrace::RenderOptions;
 use crate::testkit::{close, irradiance_opts, lamp_scene, prim, Shape, L};
 use glam::DVec3;
@@ -114,7 +114,7 @@ fn sun_source_irradiance() {
     }
 }
 
-/// Recorded from rtrace 6.0a (see rtrace_refs.rs for the command):
+/// Recorded from rtrace 6.0a (see rtrace_refs_tests.rs for the command):
 /// `-i` under `lamp polygon src 0 0 12 -.5 -.5 1 -.5 .5 1 .5 .5 1 .5 -.5 1`;
 /// `solar source sun 0 0 4 0.3 0.2 1 0.533` (light 1000) behind
 /// `pane ring win 0 0 8 0 0 1 0 0 1 0 0.5` (glass .96); and

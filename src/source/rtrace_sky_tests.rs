@@ -1,7 +1,7 @@
 //! An illum window with a glass alternate under a glowing sky (a distant
-//! glow), against rtrace 6.0a (command in rtrace_refs.rs).
+//! glow), against rtrace 6.0a (command in rtrace_refs_tests.rs).
 
-use super::rtrace_refs::{check, rays};
+use super::rtrace_refs_tests::{check, rays};
 use crate::scene::SceneDescription;
 use crate::testkit::{prim, LitScene, Shape};
 use glam::DVec3;
