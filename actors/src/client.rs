@@ -232,7 +232,7 @@ impl<R: PieceRenderer> Actor for Client<R> {
             .map(|res, client, ctx| {
                 if let Err(e) = res {
                     tracing::error!("not admitted: {e}");
-                    client.set_exit(ClientExit::NotAdmitted(e));
+                    client.set_exit(ClientExit::NotAdmitted(e.0));
                     ctx.stop();
                 }
             })

@@ -38,7 +38,7 @@ pub use link::{ClientExit, JoinVia, ServerLink};
 pub use local::{run_local, LocalJob};
 pub use messages::{
     AmbientBatch, Blob, ClientId, LineAbove, Piece, PieceCounters, PieceId, PieceKind, PixelBlock,
-    SharedLine,
+    Refusal, SharedLine,
 };
 pub use policy::window::WindowOrder;
 pub use renderer::{

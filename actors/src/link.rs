@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use actix::prelude::*;
 
-use crate::messages::{ClientId, Hello, ToClient, ToRelay, ToServer};
+use crate::messages::{ClientId, Hello, Refusal, ToClient, ToRelay, ToServer};
 use crate::relay::Relay;
 use crate::remote::{ActorName, Address, Link, Mail};
 use crate::server::{Admit, Server};
@@ -24,20 +24,21 @@ pub async fn join(
     hello: Hello,
     slots: u32,
     to: Address<ToClient>,
-) -> Result<(), String> {
+) -> Result<(), Refusal> {
+    let refusal = |e: &dyn std::fmt::Display| Refusal(e.to_string());
     match via {
         JoinVia::Local(server) => match server.send(Admit { hello, slots, to }).await {
-            Ok(r) => r.map(|_| ()).map_err(|e| e.to_string()),
-            Err(e) => Err(e.to_string()),
+            Ok(r) => r.map(|_| ()).map_err(|e| refusal(&e)),
+            Err(e) => Err(refusal(&e)),
         },
         JoinVia::Remote(link) => link
-            .ask::<Result<ClientId, String>>(
+            .ask::<Result<ClientId, Refusal>>(
                 ActorName::Server,
                 Mail::Join { hello, slots },
                 JOIN_TIMEOUT,
             )
             .await
-            .unwrap_or_else(|e| Err(e.to_string()))
+            .unwrap_or_else(|e| Err(refusal(&e)))
             .map(|_| ()),
     }
 }

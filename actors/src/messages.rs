@@ -200,6 +200,13 @@ pub struct AmbientBatch {
     pub payload: Blob,
 }
 
+/// Why a server did not admit a client, in words: the answer a remote
+/// worker gets to its join (encoded as the bare text).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
+#[serde(transparent)]
+#[error("{0}")]
+pub struct Refusal(pub String);
+
 /// What a client says when it asks to join.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Hello {

@@ -204,7 +204,7 @@ async fn one_local_two_remote(job: Job, width: u32, ambient: bool) {
                 let mut synth = Some(synth);
                 let make = move |setup: &[u8]| {
                     assert_eq!(setup, b"the setup");
-                    Ok(Arc::new(synth.take().expect("one setup")))
+                    Ok::<_, String>(Arc::new(synth.take().expect("one setup")))
                 };
                 radfarm_actors::remote::run_worker(&addr, cfg, make, |_| {})
             })

@@ -7,7 +7,7 @@
 
 use super::error::RenderError;
 use super::farm_args::{secs, socket_addr};
-use crate::farm::{transport_config, JobSetup};
+use crate::farm::{transport_config, FarmError, JobSetup};
 use clap::Parser;
 use radfarm_actors::remote::{run_worker, Directory, NodeId, Secret, WorkerConfig};
 use radfarm_actors::ClientConfig;
@@ -115,27 +115,25 @@ fn work(args: &WorkerArgs) -> Result<(), RenderError> {
     Ok(())
 }
 
-/// What turns a server's setup into this worker's renderer (the actors
-/// take the reason it cannot as text).
+/// What turns a server's setup into this worker's renderer.
 #[cfg(not(feature = "test-hooks"))]
 fn renderer_maker<'a>(
     _args: &WorkerArgs,
     cache: &'a Path,
-) -> impl FnMut(&[u8]) -> Result<std::sync::Arc<crate::farm::FarmRenderer>, String> + 'a {
-    move |bytes: &[u8]| setup_renderer(bytes, cache).map_err(|e| e.to_string())
+) -> impl FnMut(&[u8]) -> Result<std::sync::Arc<crate::farm::FarmRenderer>, FarmError> + 'a {
+    move |bytes: &[u8]| setup_renderer(bytes, cache)
 }
 
 /// What turns a server's setup into this worker's renderer, its pieces
-/// held `--slow-pieces` longer (the actors take the reason it cannot as
-/// text).
+/// held `--slow-pieces` longer.
 #[cfg(feature = "test-hooks")]
 fn renderer_maker<'a>(
     args: &WorkerArgs,
     cache: &'a Path,
-) -> impl FnMut(&[u8]) -> Result<std::sync::Arc<crate::farm::Slowed>, String> + 'a {
+) -> impl FnMut(&[u8]) -> Result<std::sync::Arc<crate::farm::Slowed>, FarmError> + 'a {
     let delay = std::time::Duration::from_millis(args.hooks.slow_pieces);
     move |bytes: &[u8]| {
-        let inner = setup_renderer(bytes, cache).map_err(|e| e.to_string())?;
+        let inner = setup_renderer(bytes, cache)?;
         Ok(std::sync::Arc::new(crate::farm::Slowed { inner, delay }))
     }
 }
@@ -144,6 +142,6 @@ fn renderer_maker<'a>(
 fn setup_renderer(
     bytes: &[u8],
     cache: &Path,
-) -> Result<std::sync::Arc<crate::farm::FarmRenderer>, crate::farm::FarmError> {
+) -> Result<std::sync::Arc<crate::farm::FarmRenderer>, FarmError> {
     JobSetup::from_bytes(bytes)?.renderer(cache)
 }

@@ -111,7 +111,7 @@ fn backoff(cfg: &WorkerConfig, n: u32) -> Duration {
 /// called inside an async runtime: it makes its own (one for the transport,
 /// one actix system for the client). `make_renderer` turns the setup's
 /// bytes into a renderer; it runs once per distinct setup.
-pub fn run_worker<R, F>(
+pub fn run_worker<R, F, E>(
     addr: &str,
     cfg: WorkerConfig,
     mut make_renderer: F,
@@ -119,7 +119,8 @@ pub fn run_worker<R, F>(
 ) -> Result<WorkerReport, WorkerError>
 where
     R: PieceRenderer,
-    F: FnMut(&[u8]) -> Result<Arc<R>, String>,
+    F: FnMut(&[u8]) -> Result<Arc<R>, E>,
+    E: std::fmt::Display,
 {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(1)
@@ -193,14 +194,15 @@ struct Session<'a> {
 }
 
 impl Session<'_> {
-    async fn run<R, F>(
+    async fn run<R, F, E>(
         mut self,
         built: &mut Option<(Blob, Arc<R>)>,
         make_renderer: &mut F,
     ) -> Result<End, WorkerError>
     where
         R: PieceRenderer,
-        F: FnMut(&[u8]) -> Result<Arc<R>, String>,
+        F: FnMut(&[u8]) -> Result<Arc<R>, E>,
+        E: std::fmt::Display,
     {
         let timeout = self.cfg.setup_timeout;
         let setup = tokio::select! {
@@ -212,7 +214,7 @@ impl Session<'_> {
         let renderer = match built {
             Some((b, r)) if *b == setup => r.clone(),
             _ => {
-                let r = make_renderer(&setup.0).map_err(WorkerError::Setup)?;
+                let r = make_renderer(&setup.0).map_err(|e| WorkerError::Setup(e.to_string()))?;
                 *built = Some((setup, r.clone()));
                 r
             }

@@ -43,7 +43,7 @@ pub enum Mail {
     /// For the scanline-relay.
     Relay(ToRelay),
     /// Worker to server, as a request: admit my client. The answer is
-    /// `Result<ClientId, String>`; the server's `Welcome` comes first.
+    /// `Result<ClientId, Refusal>`; the server's `Welcome` comes first.
     Join {
         /// What the client says about itself.
         hello: Hello,

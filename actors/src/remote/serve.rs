@@ -30,7 +30,7 @@ use super::frame::{encode, ActorName, Envelope, Mail, NodeId, Wire};
 use super::listener::Listener;
 pub use super::notice::{Notice, ServeConfig};
 use super::TransportError;
-use crate::messages::{Blob, ClientId, ToRelay, ToServer};
+use crate::messages::{Blob, ClientId, Refusal, ToRelay, ToServer};
 use crate::relay::Relay;
 use crate::server::{Admit, GetStatus, LoseClient, Server};
 
@@ -99,7 +99,7 @@ const MAX_HELD: usize = 1024;
 struct JoinDone {
     conn: ConnId,
     id: u64,
-    result: Result<ClientId, String>,
+    result: Result<ClientId, Refusal>,
 }
 
 struct Router {
@@ -278,8 +278,8 @@ impl Router {
                         actor: ActorName::Node,
                     };
                     let result = match server.send(Admit { hello, slots, to }).await {
-                        Ok(r) => r.map_err(|e| e.to_string()),
-                        Err(e) => Err(e.to_string()),
+                        Ok(r) => r.map_err(|e| Refusal(e.to_string())),
+                        Err(e) => Err(Refusal(e.to_string())),
                     };
                     let _ = joins.send(JoinDone { conn, id, result });
                     return;
