@@ -240,8 +240,15 @@ impl Session<'_> {
             },
             why = &mut self.down => {
                 addr.do_send(Kill);
-                let _ = exit_rx.await;
-                Ok(End::Lost(why.unwrap_or_default()))
+                // A server that has finished closes as soon as it has our
+                // `Bye`, so the close can be seen here first, while the
+                // client already holds the server's `Shutdown` (it comes
+                // before `Kill` in its mailbox): then the job is done, not
+                // lost.
+                match exit_rx.await {
+                    Ok(ClientExit::Shutdown) => Ok(End::Done),
+                    _ => Ok(End::Lost(why.unwrap_or_default())),
+                }
             }
         }
     }
