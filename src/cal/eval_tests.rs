@@ -250,3 +250,18 @@ fn radiances_rayinit_loads_and_its_helpers_agree() {
         assert!(st.error.is_none(), "{e}: {:?}", st.error);
     }
 }
+
+#[test]
+fn the_renderer_calls_a_defined_function_with_numbers() {
+    let p = program("sq(x) : x*x; hyp(a, b) = sqrt(sq(a) + sq(b));");
+    let c = p.compile(&[("hyp(1, 1)", "root")]).unwrap();
+    let slot = c.func("hyp").expect("reached from the root");
+    assert_eq!(c.func("nothere"), None);
+    let mut st = State::new(&c);
+    assert_eq!(c.call(slot, &[3.0, 4.0], &mut st, &()), 5.0);
+    assert_eq!(c.call(slot, &[3.0], &mut st, &()), 0.0);
+    assert_eq!(
+        st.error.unwrap().message,
+        "\"hyp\" needs 2 arguments, given 1"
+    );
+}
