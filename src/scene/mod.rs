@@ -19,15 +19,17 @@ mod error;
 mod genbox;
 mod lexer;
 mod parser;
+pub mod raypath;
 mod resolve;
 pub mod types;
 mod write;
-mod xf;
+pub mod xf;
 mod xform;
 
 pub use args::{ArgList, CountError, SurfaceArgs};
 pub use error::{SceneError, SceneErrorKind};
 pub use parser::CommandPolicy;
+pub use raypath::RayPath;
 pub use types::{Kind, PrimType};
 pub use write::write_rad;
 
