@@ -21,6 +21,7 @@ pub mod farm;
 pub mod image;
 pub mod material;
 pub mod object;
+pub mod pattern;
 pub mod pict;
 pub mod random;
 pub mod raytrace;

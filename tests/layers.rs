@@ -18,6 +18,7 @@ const LAYERS: &[&[&str]] = &[
     &["bundle"],
     &["render"],
     &["material", "source", "ambient", "pict"],
+    &["pattern"],
     &["object", "accel", "view", "image", "cal"],
     &["raytrace"],
     &["scene"],

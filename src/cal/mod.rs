@@ -108,6 +108,19 @@ impl Program {
         Ok(())
     }
 
+    /// Adds already parsed definitions (a file parsed once and shared).
+    pub fn add_defs(&mut self, defs: impl IntoIterator<Item = Def>) {
+        for d in defs {
+            self.defs.insert(d.name.clone(), d);
+        }
+    }
+
+    /// How many parameters function `name` takes; `None` if it is not a
+    /// defined function.
+    pub fn params(&self, name: &str) -> Option<usize> {
+        self.defs.get(name)?.params.as_ref().map(Vec::len)
+    }
+
     /// Whether `name` is defined.
     pub fn defines(&self, name: &str) -> bool {
         self.defs.contains_key(name)

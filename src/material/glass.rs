@@ -63,15 +63,31 @@ pub(super) fn shade_glass<T: Tracer>(
         return transfer(ctx, env, tracer);
     }
     let (color, rindex, hastrans) = glass_args(mat);
-    let (pnorm, pdot) = if rod < 0.0 {
-        (-ctx.normal, -rod)
-    } else {
-        (ctx.normal, rod)
+    let hastexture = ctx.pert.length_squared() > FTINY * FTINY;
+    let (pnorm, pdot, pert) = match (hastexture, rod < 0.0) {
+        (false, false) => (ctx.normal, rod, ctx.pert),
+        (false, true) => (-ctx.normal, -rod, -ctx.pert),
+        (true, back) => {
+            let (n, d) = ctx.pnormal();
+            let s = if back { -1.0 } else { 1.0 };
+            (n * s, d * s, ctx.pert * s)
+        }
     };
     let (trans, refl) = glass_coefs(color, rindex, pdot);
     let mut col = Color::ZERO;
     if hastrans {
-        col += child(ctx, env, tracer, RayType::TRANS, trans, ctx.dir, 1);
+        let plain = RayType(RayType::SHADOW.0 | RayType::AMBIENT.0);
+        let tdir = if hastexture && !ctx.state.ctype.has(plain) {
+            let d = ctx.dir + pert * (2.0 * (1.0 - rindex));
+            if d.length_squared() > 0.0 {
+                d.normalize()
+            } else {
+                ctx.dir
+            }
+        } else {
+            ctx.dir
+        };
+        col += child(ctx, env, tracer, RayType::TRANS, trans * ctx.pcol, tdir, 1);
     }
     let rdir = (ctx.dir + pnorm * (2.0 * pdot)).normalize();
     col + child(ctx, env, tracer, RayType::REFLECTED, refl, rdir, 2)
@@ -93,7 +109,7 @@ pub(super) fn shadow_glass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -
     }
     let (trans, _) = glass_coefs(color, rindex, rod.abs());
     ShadowPass::Through {
-        factor: trans,
+        factor: trans * ctx.pcol,
         dir: ctx.dir,
         state: ctx.state,
     }
@@ -130,7 +146,13 @@ fn interface(mat: &Material, ctx: &ShadeContext) -> Interface {
         unreachable!("not dielectric")
     };
     let mut nratio = rindex + hartmann / MLAMBDA;
-    let (mut cos1, mut dnorm) = (ctx.rod(), ctx.normal);
+    let (mut cos1, mut dnorm) = if ctx.pert.length_squared() > FTINY * FTINY {
+        let (n, d) = ctx.pnormal();
+        (d, n)
+    } else {
+        (ctx.rod(), ctx.normal)
+    };
+    let color = color * ctx.pcol;
     let absorb = Color::new(-mylog(color.x), -mylog(color.y), -mylog(color.z));
     let ctrans = if cos1 < 0.0 {
         cos1 = -cos1;

@@ -60,9 +60,9 @@ pub(super) fn shade_light<T: Tracer>(
             if spot_out(spot_solid_angle(angle), aim.normalize(), ctx.dir) {
                 Color::ZERO
             } else {
-                color
+                color * ctx.pcol
             }
         }
-        _ => mat.emission().unwrap_or(Color::ZERO),
+        _ => mat.emission().unwrap_or(Color::ZERO) * ctx.pcol,
     }
 }

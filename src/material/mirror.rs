@@ -8,7 +8,7 @@
 //! face, which needs the whole ray tree in Radiance) shades as void.
 
 use super::{
-    child, child_in, transfer, Material, RayState, RayType, ShadeContext, ShadeEnv, Tracer,
+    child, child_in, transfer, Material, RayState, RayType, ShadeContext, ShadeEnv, Tracer, FTINY,
 };
 use crate::color::Color;
 use crate::scene::PrimIndex;
@@ -45,8 +45,22 @@ pub(super) fn shade_mirror<T: Tracer>(
             transfer(ctx, env, tracer)
         };
     }
-    let dir = (ctx.dir + ctx.normal * (2.0 * rod)).normalize();
-    child(ctx, env, tracer, RayType::REFLECTED, *color, dir, 1)
+    let textured = ctx.pert.length_squared() > FTINY * FTINY;
+    let (pnorm, pdot) = if textured && !ctx.state.ctype.has(RayType::AMBIENT) {
+        ctx.pnormal()
+    } else {
+        (ctx.normal, rod)
+    };
+    let dir = (ctx.dir + pnorm * (2.0 * pdot)).normalize();
+    child(
+        ctx,
+        env,
+        tracer,
+        RayType::REFLECTED,
+        *color * ctx.pcol,
+        dir,
+        1,
+    )
 }
 
 /// The bookkeeping of a ray that has crossed an antimatter surface.

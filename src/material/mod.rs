@@ -18,6 +18,7 @@
 //! child being its parent's `child(n)` for the n-th child traced.
 
 mod args;
+mod chain;
 mod glass;
 mod light;
 mod mirror;
@@ -29,13 +30,15 @@ mod shading_tests;
 #[cfg(test)]
 mod tests;
 
+pub use chain::{shade_chain, shade_surface, source_pattern, textures};
 pub use light::{spot_out, spot_solid_angle};
 
 use crate::color::Color;
+use crate::pattern::{FuncLoader, PatternTable};
 use crate::raytrace::{
     Ray, RayState, RayType, RenderOptions, ShadeContext, SurfaceHit, Tracer, MAXCLIP,
 };
-use crate::scene::{PrimIndex, SceneDescription, SceneError};
+use crate::scene::{PrimIndex, RayPath, SceneDescription, SceneError};
 use glam::DVec3;
 
 /// Radiance's `FTINY`.
@@ -141,15 +144,69 @@ impl Material {
 #[derive(Clone, Debug, Default)]
 pub struct MaterialTable {
     mats: Vec<Option<Material>>,
+    /// Each primitive's modifier (Radiance's `omod`), for walking chains.
+    mods: Vec<Option<PrimIndex>>,
+    /// The patterns, textures and mixtures.
+    pub patterns: PatternTable,
 }
 
 impl MaterialTable {
-    /// Reads every material of the scene; the first bad one is an error.
+    /// Reads every material of the scene, and its patterns with files
+    /// found on the `RAYPATH` of the environment; the first bad one is an
+    /// error.
     pub fn build(scene: &SceneDescription) -> Result<Self, SceneError> {
+        MaterialTable::build_with(scene, &RayPath::from_env())
+    }
+
+    /// [`MaterialTable::build`] with files found on `raypath`.
+    pub fn build_with(scene: &SceneDescription, raypath: &RayPath) -> Result<Self, SceneError> {
         let mats = (0..scene.primitives.len())
             .map(|i| Material::from_primitive(scene, i))
             .collect::<Result<_, _>>()?;
-        Ok(MaterialTable { mats })
+        let mods = scene.primitives.iter().map(|p| p.modifier).collect();
+        let mut loader = FuncLoader::new(raypath);
+        let patterns = PatternTable::build_with(scene, &mut loader)?;
+        Ok(MaterialTable {
+            mats,
+            mods,
+            patterns,
+        })
+    }
+
+    /// Whether the chain from modifier `first` holds a pattern, texture
+    /// or mixture before its material or among the material's own.
+    pub fn chain_has_patterns(&self, first: Option<PrimIndex>) -> bool {
+        self.chain_any(first, |_| true)
+    }
+
+    /// Whether the chain from modifier `first` holds a mixture.
+    pub fn chain_has_mixture(&self, first: Option<PrimIndex>) -> bool {
+        self.chain_any(first, |p| {
+            matches!(p, crate::pattern::Pattern::MixFunc { .. })
+        })
+    }
+
+    /// Whether a pattern of the chain from `first` satisfies `pred`
+    /// (modifiers are defined before their users, so chains end).
+    fn chain_any(
+        &self,
+        first: Option<PrimIndex>,
+        pred: impl Fn(&crate::pattern::Pattern) -> bool,
+    ) -> bool {
+        let mut m = first;
+        while let Some(i) = m {
+            if self.patterns.get(i).is_some_and(&pred) {
+                return true;
+            }
+            m = self.modifier(i);
+        }
+        false
+    }
+
+    /// The modifier of primitive `index` (`None` for void).
+    #[inline]
+    pub fn modifier(&self, index: PrimIndex) -> Option<PrimIndex> {
+        self.mods.get(index).copied().flatten()
     }
 
     /// The material defined by primitive `index`, if it is one.
@@ -173,7 +230,12 @@ impl MaterialTable {
 
     /// A table from explicit entries (tests and tools).
     pub fn from_vec(mats: Vec<Option<Material>>) -> Self {
-        MaterialTable { mats }
+        let mods = vec![None; mats.len()];
+        MaterialTable {
+            mats,
+            mods,
+            patterns: PatternTable::default(),
+        }
     }
 }
 
@@ -330,13 +392,15 @@ pub fn shadow_pass_at(
 ) -> (ShadeContext, ShadowPass) {
     let ctx = hit.context(ray, state);
     let clipped = hit.modifier.is_some_and(|m| state.clip.contains(m));
-    let pass = match hit.material.and_then(|m| env.materials.get(m)) {
-        Some(mat) if !clipped => shadow_pass(mat, &ctx, env),
-        _ => ShadowPass::Through {
-            factor: Color::ONE,
-            dir: ray.dir,
-            state: *state,
-        },
+    let clear = ShadowPass::Through {
+        factor: Color::ONE,
+        dir: ray.dir,
+        state: *state,
     };
+    if clipped {
+        return (ctx, clear);
+    }
+    let mut c = ctx;
+    let pass = chain::shadow_chain(hit.modifier, &mut c, env).unwrap_or(clear);
     (ctx, pass)
 }

@@ -44,6 +44,9 @@ struct NormDat {
     tspec: f64,
     /// The normal turned toward the incoming ray, and the cosine with it.
     pnorm: DVec3,
+    /// The true normal turned toward the ray (Radiance's `ron` after
+    /// `flipsurface`).
+    ron: DVec3,
     pdot: f64,
     dir: DVec3,
     pure: bool,
@@ -72,11 +75,20 @@ fn setup(mat: &Material, ctx: &ShadeContext, st: f64, bv: bool) -> Option<NormDa
     if rod < 0.0 && !bv {
         return None;
     }
-    let (pnorm, pdot) = if rod < 0.0 {
-        (-ctx.normal, -rod)
+    // flipsurface() turns the normal and the perturbation to the ray's
+    // side; raynormal() then perturbs (ctx.pnormal, negated for the back).
+    let hastexture = ctx.pert.length_squared() > FTINY * FTINY;
+    let (pn, pd) = if hastexture {
+        ctx.pnormal()
     } else {
         (ctx.normal, rod)
     };
+    let (ron, pnorm, pdot, pert) = if rod < 0.0 {
+        (-ctx.normal, -pn, -pd, -ctx.pert)
+    } else {
+        (ctx.normal, pn, pd, ctx.pert)
+    };
+    let color = color * ctx.pcol;
     let alpha2 = rough * rough;
     let pure = alpha2 <= FTINY;
     let pdot = pdot.max(0.001);
@@ -92,6 +104,7 @@ fn setup(mat: &Material, ctx: &ShadeContext, st: f64, bv: bool) -> Option<NormDa
         tdiff: 0.0,
         tspec: 0.0,
         pnorm,
+        ron,
         pdot,
         dir: ctx.dir,
         pure,
@@ -114,6 +127,13 @@ fn setup(mat: &Material, ctx: &ShadeContext, st: f64, bv: bool) -> Option<NormDa
         if nd.tspec > FTINY {
             nd.tran = true;
             nd.tblt = !pure && st >= nd.tspec - FTINY;
+            let plain = RayType(RayType::SHADOW.0 | RayType::AMBIENT.0);
+            if hastexture && !ctx.state.ctype.has(plain) {
+                let prdir = ctx.dir - pert;
+                if prdir.dot(ron) < -FTINY {
+                    nd.prdir = prdir.normalize();
+                }
+            }
         }
     }
     nd.rdiff = 1.0 - nd.trans - nd.rspec;
@@ -273,7 +293,7 @@ fn gaussamp<T: Tracer>(nd: &NormDat, ctx: &ShadeContext, env: &ShadeEnv, tracer:
     let mut col = Color::ZERO;
     let u = perpendicular(nd.pnorm);
     let v = nd.pnorm.cross(u);
-    let ron = nd.pnorm;
+    let ron = nd.ron;
     let mut dim = 16;
     let ss = env.opts.ss;
     let r = if env.opts.lr <= 0 {

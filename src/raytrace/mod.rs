@@ -83,6 +83,11 @@ pub struct RayCounts {
     /// cache or by the full walk.
     #[serde(default)]
     pub shadow_blocked: u64,
+    /// Pattern, texture and mixture evaluations that failed (a domain or
+    /// range error, NaN or infinity: Radiance's "compute error"); the
+    /// hit was then shaded as if the modifier were absent.
+    #[serde(default)]
+    pub func_errors: u64,
 }
 
 impl RayCounts {
@@ -103,13 +108,14 @@ impl RayCounts {
         self.shadow_cache_checks += o.shadow_cache_checks;
         self.shadow_cache_hits += o.shadow_cache_hits;
         self.shadow_blocked += o.shadow_blocked;
+        self.func_errors += o.func_errors;
     }
 }
 
 thread_local! {
     static COUNTS: std::cell::Cell<RayCounts> = const { std::cell::Cell::new(RayCounts {
         primary: 0, shadow: 0, specular: 0, transmitted: 0, ambient: 0, intersections: 0, nonfinite: 0,
-        shadow_cache_checks: 0, shadow_cache_hits: 0, shadow_blocked: 0,
+        shadow_cache_checks: 0, shadow_cache_hits: 0, shadow_blocked: 0, func_errors: 0,
     }) };
 }
 

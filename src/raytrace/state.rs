@@ -103,6 +103,10 @@ pub struct RayState {
     pub extinction: Color,
     /// Modifiers the ray ignores (antimatter; Radiance's `clipset`).
     pub clip: ClipSet,
+    /// Distance travelled by the ray's ancestors from the view point
+    /// (Radiance's `raydist(parent, PRIMARY)`), for the function
+    /// language's `T`.
+    pub dist0: f64,
 }
 
 impl RayState {
@@ -116,6 +120,7 @@ impl RayState {
             source: None,
             extinction: Color::ZERO,
             clip: ClipSet::default(),
+            dist0: 0.0,
         }
     }
 
@@ -155,6 +160,7 @@ impl RayState {
             } else {
                 self.source
             },
+            dist0: self.dist0 + dist,
             ..*self
         };
         let re = self.extinction.min_element() * dist;

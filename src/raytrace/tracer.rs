@@ -33,6 +33,10 @@ pub struct ShadeContext {
     pub dist: f64,
     /// The ray's bookkeeping.
     pub state: RayState,
+    /// The colour patterns multiplied in so far (Radiance's `pcol`).
+    pub pcol: Color,
+    /// The normal perturbation textures added so far (Radiance's `pert`).
+    pub pert: DVec3,
 }
 
 impl ShadeContext {
@@ -40,6 +44,36 @@ impl ShadeContext {
     #[inline]
     pub fn rod(&self) -> f64 {
         -self.dir.dot(self.normal)
+    }
+
+    /// The perturbed normal and its cosine with the reversed ray
+    /// (Radiance's `raynormal`): `normal + pert`, normalised, turned so
+    /// that it faces the ray from the same side as the true normal. An
+    /// unperturbed hit gives the normal itself.
+    #[inline]
+    pub fn pnormal(&self) -> (DVec3, f64) {
+        if self.pert == DVec3::ZERO {
+            return (self.normal, self.rod());
+        }
+        let n = self.normal + self.pert;
+        let len = n.length();
+        if len == 0.0 || !len.is_finite() {
+            return (self.normal, self.rod());
+        }
+        let mut n = n / len;
+        let mut dot = -n.dot(self.dir);
+        if (dot > 0.0) != (self.rod() > 0.0) {
+            n += self.dir * (2.0 * dot);
+            dot = -dot;
+        }
+        (n, dot)
+    }
+
+    /// Radiance's `T` of the function language: the distance from the
+    /// view point along the ray path to this hit.
+    #[inline]
+    pub fn path_dist(&self) -> f64 {
+        self.state.dist0 + self.dist
     }
 }
 
@@ -71,6 +105,8 @@ impl SurfaceHit {
             flat: self.flat,
             dist: self.t,
             state: *state,
+            pcol: Color::ONE,
+            pert: DVec3::ZERO,
         }
     }
 }
@@ -108,6 +144,15 @@ pub trait Tracer {
     /// (infinite for distant sources); the source's own surface does not
     /// block. Surfaces in between are passed with `material::shadow_pass`.
     fn shadow(&mut self, ray: &Ray, leaving: Option<u32>, tmax: f64, state: &RayState) -> Color;
+    /// The pattern colour light source `source` shows along shadow ray
+    /// `ray` (in `state`), whose surface is `dist` away (infinite for a
+    /// distant source): 1 for a source without patterns (Radiance's
+    /// `srcvalue` evaluates the source's modifiers there).
+    fn source_pattern(&mut self, source: usize, ray: &Ray, dist: f64, state: &RayState) -> Color {
+        let _ = (source, ray, dist, state);
+        Color::ONE
+    }
+
     /// A uniform number in [0, 1) for dimension `dim` of the current path
     /// (a pure function of pixel, sample, path and `dim`).
     fn random(&mut self, dim: u32) -> f64;

@@ -11,6 +11,8 @@ mod ambient;
 mod obstruct;
 #[cfg(test)]
 mod obstruct_tests;
+#[cfg(test)]
+mod pattern_peer_tests;
 mod threads;
 mod trace;
 
@@ -25,7 +27,7 @@ use crate::material::{MaterialTable, ShadeEnv};
 use crate::pict::PixelSource;
 use crate::random::RandomKey;
 use crate::raytrace::{count, Ray, RayState, RenderOptions, SurfaceHit, Tracer};
-use crate::scene::{PrimIndex, SceneDescription, SceneError};
+use crate::scene::{PrimIndex, RayPath, SceneDescription, SceneError};
 use crate::source::SourceSet;
 use crate::view::View;
 use trace::BvhTracer;
@@ -54,8 +56,18 @@ pub struct Renderer {
 impl Renderer {
     /// Builds the geometry, material table and light sources of a scene.
     pub fn new(scene: SceneDescription, opts: RenderOptions) -> Result<Self, SceneError> {
+        Renderer::new_with(scene, opts, &RayPath::from_env())
+    }
+
+    /// [`Renderer::new`] with function, data and picture files found on
+    /// `raypath`.
+    pub fn new_with(
+        scene: SceneDescription,
+        opts: RenderOptions,
+        raypath: &RayPath,
+    ) -> Result<Self, SceneError> {
         let geometry = Geometry::build(&scene)?;
-        let materials = MaterialTable::build(&scene)?;
+        let materials = MaterialTable::build_with(&scene, raypath)?;
         let surface_mods: Vec<_> = geometry
             .surfaces
             .iter()

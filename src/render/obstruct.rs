@@ -150,7 +150,9 @@ impl Blockers {
                             | Material::Spotlight { .. }
                     )
                 });
-                opaque && !modifier.is_some_and(|m| clipped.get(m).copied().unwrap_or(true))
+                opaque
+                    && !materials.chain_has_mixture(modifier)
+                    && !modifier.is_some_and(|m| clipped.get(m).copied().unwrap_or(true))
             })
             .collect();
         let frames = sources

@@ -10,7 +10,7 @@
 
 use super::{ambient, Renderer};
 use crate::color::Color;
-use crate::material::{shade, shadow_pass_at, transfer, ShadeEnv, ShadowPass};
+use crate::material::{shade_surface, shadow_pass_at, transfer, ShadeEnv, ShadowPass};
 use crate::random::RandomKey;
 use crate::raytrace::{
     count, extinction, Ray, RayState, RayType, ShadeContext, SurfaceHit, Tracer,
@@ -35,9 +35,9 @@ pub fn ray_value<T: Tracer>(
             return background;
         };
         let src = &sources.sources[i];
-        let Some(mat) = env.materials.get(src.material) else {
+        if env.materials.get(src.material).is_none() {
             return background;
-        };
+        }
         let far = SurfaceHit {
             t: f64::INFINITY,
             surface: src.surface,
@@ -48,13 +48,14 @@ pub fn ray_value<T: Tracer>(
         };
         let mut ctx = far.context(ray, state);
         ctx.point = ray.org;
-        return shade(mat, &ctx, env, tracer);
+        return shade_surface(Some(src.material), &ctx, env, tracer);
     };
     let ctx = hit.context(ray, state);
     let clipped = hit.modifier.is_some_and(|m| state.clip.contains(m));
-    let c = match hit.material.and_then(|m| env.materials.get(m)) {
-        Some(mat) if !clipped => shade(mat, &ctx, env, tracer),
-        _ => transfer(&ctx, env, tracer),
+    let c = if clipped {
+        transfer(&ctx, env, tracer)
+    } else {
+        shade_surface(hit.modifier, &ctx, env, tracer)
     };
     c * extinction(state.extinction, hit.t)
 }
@@ -212,6 +213,29 @@ impl Tracer for BvhTracer<'_> {
 
     fn random(&mut self, dim: u32) -> f64 {
         self.key.get(dim)
+    }
+
+    fn source_pattern(&mut self, source: usize, ray: &Ray, dist: f64, state: &RayState) -> Color {
+        let r = self.renderer;
+        let src = &r.sources.sources[source];
+        let modifier = r.scene.primitives[src.prim].modifier;
+        let hit = if src.is_distant() || !dist.is_finite() {
+            SurfaceHit {
+                t: f64::INFINITY,
+                surface: src.surface,
+                normal: -ray.dir,
+                flat: false,
+                modifier,
+                material: Some(src.material),
+            }
+        } else {
+            r.surface_hit(r.geometry.hit(ray, src.surface, dist))
+        };
+        let mut ctx = hit.context(ray, state);
+        if !hit.t.is_finite() {
+            ctx.point = ray.org;
+        }
+        crate::material::source_pattern(modifier, &mut ctx, &r.env())
     }
 
     fn ambient(&mut self, ctx: &ShadeContext, normal: DVec3, reflectance: Color, n: u64) -> Color {

@@ -100,14 +100,22 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Light | T::Mirror | T::Illum => Exactly(3),
         T::Glass => OneOf(&[3, 4]),
         T::Antimatter => Exactly(0),
+        T::Brightfunc | T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(0),
         _ => return None,
     };
     let strings = match ptype {
+        T::Brightfunc => AtLeast(2),
+        T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(4),
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
         _ => Exactly(0),
     };
-    Some((strings, Exactly(0), reals))
+    // Radiance's patterns never look at integer arguments.
+    let ints = match ptype {
+        T::Brightfunc | T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(0),
+        _ => Exactly(0),
+    };
+    Some((strings, ints, reals))
 }
 
 /// Check the argument counts of a supported type; other types pass.
@@ -275,6 +283,12 @@ mod tests {
         let e = check_counts(T::Plastic, 1, 0, 5).unwrap_err();
         assert_eq!(e.list, ArgList::Strings);
         assert!(check_counts(T::Texfunc, 7, 2, 1).is_ok());
+        assert!(check_counts(T::Mist, 7, 2, 1).is_ok());
+        let e = check_counts(T::Texfunc, 3, 0, 0).unwrap_err();
+        assert_eq!(
+            (e.list, e.expected.as_str()),
+            (ArgList::Strings, "at least 4")
+        );
         assert!(check_counts(T::Antimatter, 3, 0, 0).is_ok());
         let e = check_counts(T::Antimatter, 0, 0, 0).unwrap_err();
         assert_eq!(e.expected, "at least 1");

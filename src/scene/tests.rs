@@ -39,7 +39,7 @@ fn arguments_and_spans() {
     assert_eq!(ball.span.to_string(), "t.rad:4:3");
     assert_eq!(s.primitives[0].modifier, None);
     let tex = parse_str(
-        "void texfunc t 4 dx dy dz f.cal 2 1 -2 1 0.5\n",
+        "void prism1 t 4 dx dy dz f.cal 2 1 -2 1 0.5\n",
         "t.rad",
         &LoadOptions {
             skip_unsupported: true,
@@ -115,15 +115,15 @@ fn several_files_in_order() {
 #[test]
 fn skipping_unsupported_types() {
     let text = "void plastic base 0 0 5 .5 .5 .5 0 0\n\
-        base texfunc wavy 4 dx dy dz f.cal 0 1 .1\n\
-        wavy brightfunc dim 2 d f.cal 0 0\n\
+        base prism1 wavy 4 dx dy dz f.cal 0 1 .1\n\
+        wavy mist dim 2 d f.cal 0 0\n\
         dim polygon floor 0 0 9 0 0 0 1 0 0 0 1 0\n\
-        base texfunc wavy2 4 dx dy dz f.cal 0 0\n\
+        base prism1 wavy2 4 dx dy dz f.cal 0 0\n\
         wavy2 alias base2 base\n\
         base2 sphere s 0 0 4 0 0 0 1\n";
     let e = err(text);
     assert!(
-        e.starts_with("t.rad:2:1: unsupported type \"texfunc\" for \"wavy\""),
+        e.starts_with("t.rad:2:1: unsupported type \"prism1\" for \"wavy\""),
         "{e}"
     );
     let l = parse_str(
@@ -140,8 +140,8 @@ fn skipping_unsupported_types() {
     assert_eq!(
         l.warnings,
         [
-            "skipped 2 primitives of unsupported type \"texfunc\"",
-            "skipped 1 primitive of unsupported type \"brightfunc\""
+            "skipped 2 primitives of unsupported type \"prism1\"",
+            "skipped 1 primitive of unsupported type \"mist\""
         ]
     );
 }

@@ -87,7 +87,7 @@ prim_types! {
     Polygon = "polygon", Surface, false, true;
     Cone = "cone", Surface, false, true;
     Sphere = "sphere", Surface, false, true;
-    Texfunc = "texfunc", Texture, true, false;
+    Texfunc = "texfunc", Texture, true, true;
     Ring = "ring", Surface, false, true;
     Cylinder = "cylinder", Surface, false, true;
     Instance = "instance", Volume, false, false;
@@ -107,7 +107,7 @@ prim_types! {
     Interface = "interface", Material, false, false;
     Plasfunc = "plasfunc", Material, true, false;
     Metfunc = "metfunc", Material, true, false;
-    Brightfunc = "brightfunc", Pattern, true, false;
+    Brightfunc = "brightfunc", Pattern, true, true;
     Brightdata = "brightdata", Pattern, true, false;
     Brighttext = "brighttext", Pattern, false, false;
     Colorpict = "colorpict", Pattern, true, false;
@@ -125,12 +125,12 @@ prim_types! {
     Plasdata = "plasdata", Material, true, false;
     Metdata = "metdata", Material, true, false;
     Transdata = "transdata", Material, true, false;
-    Colorfunc = "colorfunc", Pattern, true, false;
+    Colorfunc = "colorfunc", Pattern, true, true;
     Antimatter = "antimatter", Material, false, true;
     Colordata = "colordata", Pattern, true, false;
     Colortext = "colortext", Pattern, false, false;
     Texdata = "texdata", Texture, true, false;
-    Mixfunc = "mixfunc", Mixture, true, false;
+    Mixfunc = "mixfunc", Mixture, true, true;
     Mixdata = "mixdata", Mixture, true, false;
     Mixtext = "mixtext", Mixture, false, false;
     Mixpict = "mixpict", Mixture, true, false;
@@ -197,7 +197,7 @@ mod tests {
             assert_eq!(PrimType::from_name(t.name()), Some(t));
             assert_eq!(t.inverse().inverse(), t);
             if t.is_supported() {
-                assert!(t.is_surface() || t.is_material(), "{t}");
+                assert!(t.is_surface() || t.is_modifier(), "{t}");
             }
         }
     }

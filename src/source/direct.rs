@@ -100,6 +100,22 @@ pub fn direct<T: Tracer>(
                 });
             }
         });
+        if src.patterned {
+            let state = ctx.state.shadow(sn);
+            for c in &mut list[first..] {
+                let ray = Ray::new(ctx.point, c.dir);
+                c.val *= tracer.source_pattern(sn, &ray, c.dist, &state);
+                c.brt = bright(c.val);
+            }
+            let mut k = first;
+            for i in first..list.len() {
+                if list[i].brt > 0.0 {
+                    list.swap(k, i);
+                    k += 1;
+                }
+            }
+            list.truncate(k);
+        }
         if samples == 1 && list.len() > first {
             let c = &mut list[first];
             match shadow_test(c, ctx, sources, tracer) {

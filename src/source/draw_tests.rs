@@ -98,6 +98,7 @@ fn sphere(center: DVec3, radius: f64) -> LightSource {
         spot: None,
         skip: false,
         illum: false,
+        patterned: false,
     }
 }
 

@@ -102,6 +102,9 @@ pub struct LightSource {
     pub skip: bool,
     /// Its material is an illum (seen as its alternate, never as a light).
     pub illum: bool,
+    /// Patterns modify its light (an IES distribution, a sky function):
+    /// its value is evaluated per sample (`Tracer::source_pattern`).
+    pub patterned: bool,
 }
 
 impl LightSource {
@@ -158,7 +161,8 @@ impl SourceSet {
             let Some(mat) = materials.get(mi) else {
                 continue;
             };
-            if let Some(src) = shape::make_source(scene, surface, prim, mi, mat)? {
+            if let Some(mut src) = shape::make_source(scene, surface, prim, mi, mat)? {
+                src.patterned = materials.chain_has_patterns(scene.primitives[prim].modifier);
                 sources.push(src);
             }
         }

@@ -54,6 +54,7 @@ pub(super) fn make_source(
         spot: None,
         skip: false,
         illum: matches!(mat, Material::Illum { .. }),
+        patterned: false,
     };
     let glow = match *mat {
         Material::Glow { radius, .. } => Some(radius),

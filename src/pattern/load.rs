@@ -1,0 +1,258 @@
+//! Reading a scene's patterns, textures and mixtures (the set-up half of
+//! Radiance's `getfunc`): which string arguments are expressions and which
+//! is the function file, the transform after them, the files found on
+//! RAYPATH and parsed once each, and the compiled code shared by every
+//! modifier with the same file and expressions (an xform array of a
+//! textured object compiles once).
+
+use super::func::{inverse, FuncMod};
+use super::{Pattern, PatternTable};
+use crate::cal::{CalError, Compiled, Def, Program};
+use crate::scene::xf::{parse_xf, Xf};
+use crate::scene::{PrimIndex, PrimType, Primitive, RayPath, SceneDescription, SceneError};
+use rustc_hash::FxHashMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+/// Radiance's initialisation file, loaded before any function file.
+pub const RAYINIT: &str = "rayinit.cal";
+
+/// What is wrong with a pattern's set-up; shown after the primitive's
+/// location, type and name.
+#[derive(Debug, thiserror::Error)]
+pub enum PatternError {
+    #[error("cannot find function file \"{name}\" (RAYPATH {path})")]
+    NotFound { name: String, path: String },
+    #[error("cannot read function file \"{}\": {reason}", file.display())]
+    Unreadable { file: PathBuf, reason: String },
+    #[error("{0}")]
+    Cal(#[from] CalError),
+    #[error("too few string arguments (found {found}, expected at least {want})")]
+    TooFew { found: usize, want: usize },
+    #[error("bad transform \"{0}\"")]
+    BadTransform(String),
+    #[error("undefined modifier \"{0}\"")]
+    UndefinedModifier(String),
+}
+
+impl PatternError {
+    /// This error as a scene error of primitive `p`.
+    pub fn at(self, p: &Primitive) -> SceneError {
+        SceneError::bad_arguments(p, self.to_string())
+    }
+}
+
+/// Reads function files and compiles modifiers' functions, sharing both:
+/// one per scene, for its patterns and for the materials that have
+/// functions. Every [`FuncMod`] it makes has its own evaluation slot.
+pub struct FuncLoader<'a> {
+    raypath: &'a RayPath,
+    files: FxHashMap<String, Arc<Vec<Def>>>,
+    compiled: FxHashMap<(String, Vec<String>), Arc<Compiled>>,
+    table: u64,
+    slots: usize,
+}
+
+static NEXT_TABLE: AtomicU64 = AtomicU64::new(1);
+
+impl<'a> FuncLoader<'a> {
+    /// A loader finding files on `raypath`.
+    pub fn new(raypath: &'a RayPath) -> FuncLoader<'a> {
+        FuncLoader {
+            raypath,
+            files: FxHashMap::default(),
+            compiled: FxHashMap::default(),
+            table: NEXT_TABLE.fetch_add(1, Ordering::Relaxed),
+            slots: 0,
+        }
+    }
+
+    /// The definitions of function file `name` (found on RAYPATH).
+    fn file(&mut self, name: &str) -> Result<Arc<Vec<Def>>, PatternError> {
+        if let Some(d) = self.files.get(name) {
+            return Ok(d.clone());
+        }
+        let path = self
+            .raypath
+            .find(name)
+            .ok_or_else(|| PatternError::NotFound {
+                name: name.into(),
+                path: self.raypath.display(),
+            })?;
+        let text = std::fs::read_to_string(&path).map_err(|e| PatternError::Unreadable {
+            file: path.clone(),
+            reason: e.to_string(),
+        })?;
+        let defs = Arc::new(crate::cal::parse_defs(&text, name)?);
+        self.files.insert(name.into(), defs.clone());
+        Ok(defs)
+    }
+
+    /// The code for `exprs` (each with its origin) against rayinit.cal and
+    /// `file` (`.` for none), with a wrapper per function of `calls`
+    /// taking `n` arguments.
+    fn compile(
+        &mut self,
+        file: &str,
+        exprs: &[(String, String)],
+        calls: &[(&str, Option<usize>)],
+    ) -> Result<(Arc<Compiled>, Vec<(u32, usize)>), PatternError> {
+        let mut prog = Program::new();
+        prog.add_defs(self.file(RAYINIT)?.iter().cloned());
+        if file != "." {
+            prog.add_defs(self.file(file)?.iter().cloned());
+        }
+        let mut roots = exprs.to_vec();
+        let mut wrappers = Vec::new();
+        for (k, (name, n)) in calls.iter().enumerate() {
+            // A function of the scene's arguments: 3 arguments if its
+            // definition takes 3 or more (Radiance's `fundefined`), else 1.
+            let n = n.unwrap_or(match prog.params(name) {
+                Some(p) if p >= 3 => 3,
+                _ => 1,
+            });
+            let params: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
+            let wrapper = format!("radfarm`call{k}");
+            let text = format!("{wrapper}({p}) : {name}({p});", p = params.join(","));
+            prog.add_defs(crate::cal::parse_defs(
+                &text,
+                &format!("string argument \"{name}\""),
+            )?);
+            roots.push((
+                format!("{wrapper}({})", vec!["0"; n].join(",")),
+                String::new(),
+            ));
+            wrappers.push((wrapper, n));
+        }
+        let key = (
+            file.to_string(),
+            roots.iter().map(|e| e.0.clone()).collect(),
+        );
+        let code = match self.compiled.get(&key) {
+            Some(c) => c.clone(),
+            None => {
+                let list: Vec<(&str, &str)> = roots
+                    .iter()
+                    .map(|(e, o)| (e.as_str(), o.as_str()))
+                    .collect();
+                let code = Arc::new(prog.compile(&list)?);
+                self.compiled.insert(key, code.clone());
+                code
+            }
+        };
+        let slots = wrappers
+            .iter()
+            .map(|(w, n)| (code.func(w).expect("wrapper is reachable"), *n))
+            .collect();
+        Ok((code, slots))
+    }
+
+    /// Radiance's `getfunc(m, ff, ef, dofwd)`: string argument `ff` is the
+    /// function file, those flagged in `ef` are expressions, and the words
+    /// from the first one after them that starts with `-` are a transform.
+    pub fn func(&mut self, p: &Primitive, ff: usize, ef: u32) -> Result<FuncMod, PatternError> {
+        self.func_calls(p, ff, ef, &[])
+    }
+
+    /// [`FuncLoader::func`] with functions to call by name (`calls`: the
+    /// name and its number of arguments, `None` for 1 or 3 as the
+    /// definition takes), reached through [`FuncMod::call`].
+    pub fn func_calls(
+        &mut self,
+        p: &Primitive,
+        ff: usize,
+        ef: u32,
+        calls: &[(&str, Option<usize>)],
+    ) -> Result<FuncMod, PatternError> {
+        let na = p.sargs.len();
+        let last_expr = (0..32).filter(|i| ef & (1 << i) != 0).max().unwrap_or(0);
+        let want = (ff + 1).max(last_expr as usize + 1);
+        if na < want {
+            return Err(PatternError::TooFew { found: na, want });
+        }
+        let exprs: Vec<(String, String)> = (0..na)
+            .filter(|&i| i < 32 && ef & (1 << i) != 0)
+            .map(|i| (p.sargs[i].clone(), format!("string argument {}", i + 1)))
+            .collect();
+        let (code, calls) = self.compile(&p.sargs[ff], &exprs, calls)?;
+        let start = (ff + 1).max(last_expr as usize + 1);
+        let (bxp, fxp) = match (start..na).find(|&i| p.sargs[i].starts_with('-')) {
+            None => (Xf::identity(), Xf::identity()),
+            Some(i) => {
+                let words = &p.sargs[i..];
+                let (fwd, used) = parse_xf(words);
+                if used != words.len() {
+                    return Err(PatternError::BadTransform(words.join(" ")));
+                }
+                let mut fxp = fwd;
+                fxp.sca = fxp.sca.abs();
+                (inverse(&fwd), fxp)
+            }
+        };
+        let slot = self.slots;
+        self.slots += 1;
+        Ok(FuncMod {
+            code,
+            table: self.table,
+            slot,
+            bxp,
+            fxp,
+            args: p.rargs.clone().into(),
+            calls,
+        })
+    }
+}
+
+impl PatternTable {
+    /// Reads every pattern, texture and mixture of `scene`, finding files
+    /// on `raypath`; the first bad one is an error naming the primitive.
+    pub fn build(scene: &SceneDescription, raypath: &RayPath) -> Result<PatternTable, SceneError> {
+        PatternTable::build_with(scene, &mut FuncLoader::new(raypath))
+    }
+
+    /// [`PatternTable::build`] with a loader shared with the materials.
+    pub fn build_with(
+        scene: &SceneDescription,
+        l: &mut FuncLoader,
+    ) -> Result<PatternTable, SceneError> {
+        use PrimType as T;
+        let mut pats = Vec::with_capacity(scene.primitives.len());
+        let mut seen: FxHashMap<&str, PrimIndex> = FxHashMap::default();
+        for (i, p) in scene.primitives.iter().enumerate() {
+            let lookup = |name: &str| -> Result<Option<PrimIndex>, PatternError> {
+                match name {
+                    "void" => Ok(None),
+                    _ => seen
+                        .get(name)
+                        .map(|&m| Some(m))
+                        .ok_or_else(|| PatternError::UndefinedModifier(name.into())),
+                }
+            };
+            let made = match p.ptype {
+                T::Brightfunc => l.func(p, 1, 0x1).map(Pattern::BrightFunc).map(Some),
+                T::Colorfunc => l.func(p, 3, 0x7).map(Pattern::ColorFunc).map(Some),
+                T::Texfunc => l.func(p, 3, 0x7).map(Pattern::TexFunc).map(Some),
+                T::Mixfunc => (|| {
+                    let (fore, back) = match p.sargs.as_slice() {
+                        [a, b, ..] => (lookup(a)?, lookup(b)?),
+                        s => {
+                            return Err(PatternError::TooFew {
+                                found: s.len(),
+                                want: 4,
+                            })
+                        }
+                    };
+                    let f = l.func(p, 3, 0x4)?;
+                    Ok(Some(Pattern::MixFunc { fore, back, f }))
+                })(),
+                _ => Ok(None),
+            };
+            pats.push(made.map_err(|e| e.at(p))?);
+            if p.ptype.is_modifier() {
+                seen.insert(&p.name, i);
+            }
+        }
+        Ok(PatternTable::from_vec(pats))
+    }
+}
