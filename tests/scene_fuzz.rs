@@ -52,6 +52,7 @@ fn scenes() -> Vec<(String, String)> {
 fn sandboxed(text: &str, file: &str, skip: bool) {
     let opts = LoadOptions {
         skip_unsupported: skip,
+        ..LoadOptions::default()
     };
     if let Ok(loaded) = parse_str_with(text, file, &opts, CommandPolicy::InProcessOnly) {
         // Whatever loads must also write and read back the same.
@@ -199,7 +200,10 @@ proptest! {
         sandboxed(&text, "random.rad", skip);
         // Without `!` no command can start, so the unrestricted entry point is safe.
         let quiet = text.replace('!', " ");
-        let _ = parse_str(&quiet, "random.rad", &LoadOptions { skip_unsupported: skip });
+        let _ = parse_str(&quiet, "random.rad", &LoadOptions {
+            skip_unsupported: skip,
+            ..LoadOptions::default()
+        });
     }
 
     #[test]
@@ -227,6 +231,7 @@ proptest! {
 fn the_built_in_scene_loads_and_round_trips() {
     let opts = LoadOptions {
         skip_unsupported: true,
+        ..LoadOptions::default()
     };
     let l = parse_str(BUILT_IN, "built-in.rad", &opts).unwrap();
     assert_eq!(l.scene.primitives.len(), 10 + 26 + 26);

@@ -1,7 +1,7 @@
 //! Bundle errors. The `Display` texts are part of the interface (a worker
 //! reports them to the server) and are tested exactly.
 
-use crate::scene::{SceneError, Span};
+use crate::scene::{FileKind, PrimType, SceneError, Span};
 use std::fmt;
 
 /// What is wrong with a path named in a bundle (or by a scene that is to
@@ -72,24 +72,22 @@ pub enum BundleError {
     /// A bundle of a format version this build does not read.
     #[error("bundle version {found} is not supported (this build reads version {expected})")]
     Version { found: u32, expected: u32 },
-    /// A scene primitive names a data file that cannot be bundled.
-    #[error("{span}: {ptype} \"{name}\" names data file {path:?}, which {problem}")]
-    DataFilePath {
+    /// A file a primitive names, found along RAYPATH, that cannot be read.
+    #[error("{span}: {ptype} \"{name}\": cannot read {what} \"{file}\" ({path}): {source}")]
+    FileUnreadable {
         span: Span,
-        ptype: String,
+        ptype: PrimType,
         name: String,
-        path: String,
-        problem: PathProblem,
-    },
-    /// A scene primitive names a data file that cannot be read.
-    #[error("{span}: {ptype} \"{name}\" names data file {path:?}: {source}")]
-    DataFileUnreadable {
-        span: Span,
-        ptype: String,
-        name: String,
+        what: FileKind,
+        file: String,
+        /// Where RAYPATH found it.
         path: String,
         source: std::io::Error,
     },
+    /// A name of the bundle's RAYPATH table that is empty, holds a NUL
+    /// byte, or stands for no entry.
+    #[error("bundle file name {name:?} {problem}")]
+    BadName { name: String, problem: &'static str },
     /// Loading the scene (server) or the unpacked scene (worker) failed.
     #[error(transparent)]
     Scene(#[from] SceneError),

@@ -1,28 +1,34 @@
 //! The scene bundle a server ships to its workers (no Radiance part: rpict
-//! reads its files itself; DESIGN.md section 5, issue 7 item 4).
+//! reads its files itself; DESIGN.md section 5, issue 7 item 4, issue 17).
 //!
 //! The server loads the scene with every inline command run (`!xform`,
 //! `!genbox` in-process, others through `sh`), writes the expanded scene as
-//! one text with [`write_rad`], and adds every data file the scene's
-//! primitives name ([`paths::named_files`]), content-addressed by sha256.
-//! A bundle is hashed over its one canonical MessagePack encoding; a worker
-//! checks that hash and every content address, unpacks into
-//! `cache/<hash>/` ([`Bundle::unpack`], which never writes outside the
-//! cache or follows a symbolic link in it), and loads the unpacked scene
-//! with [`load_unpacked`], which runs no command at all.
+//! one text ([`write_rad`](crate::scene::write_rad)), and adds every file
+//! the scene's primitives name, found along the server's RAYPATH as Radiance finds them
+//! ([`scene_files`], with `rayinit.cal`), content-addressed by sha256
+//! under entry paths `raypath/<sha256>`, with the table of the names the
+//! scene gives them. A bundle is hashed over its one canonical MessagePack
+//! encoding; a worker checks that hash and every content address, unpacks
+//! into `cache/<hash>/` ([`Bundle::unpack`], which never writes outside the
+//! cache or follows a symbolic link in it), loads the unpacked scene with
+//! [`load_unpacked`], which runs no command at all, and finds the scene's
+//! files through [`Bundle::raypath`], which sees nothing else.
 //!
 //! Files: `error` (messages), `paths` (allowed paths, which arguments name
-//! files), `unpack` (the cache).
+//! files), `files` (finding them along RAYPATH, and the worker's side),
+//! `unpack` (the cache).
 
 mod error;
+mod files;
 mod paths;
 mod unpack;
 
 pub use error::{BundleError, PathProblem};
-pub use paths::{check_path, named_files, MAX_COMPONENT_BYTES, MAX_PATH_BYTES};
+pub use files::{scene_files, SceneFile};
+pub use paths::{check_path, named_files, named_files_kinds, MAX_COMPONENT_BYTES, MAX_PATH_BYTES};
 
 use crate::scene::{
-    self, parse_str_with, write_rad, CommandPolicy, LoadOptions, Loaded, SceneDescription,
+    self, parse_str_with, CommandPolicy, LoadOptions, Loaded, RayPath, SceneDescription,
 };
 use serde::{Deserialize, Serialize};
 use serde_bytes::ByteBuf;
@@ -30,10 +36,11 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The bundle format this build writes and reads.
-pub const BUNDLE_VERSION: u32 = 1;
+/// The bundle format this build writes and reads (2: files found along
+/// RAYPATH, with their names' table).
+pub const BUNDLE_VERSION: u32 = 2;
 
-/// The name of the expanded scene inside a bundle's directory; data file
+/// The name of the expanded scene inside a bundle's directory; entry
 /// paths are relative to the same directory.
 pub const MAIN_SCENE: &str = "scene.rad";
 
@@ -55,6 +62,10 @@ struct Contents {
     entries: Vec<Entry>,
     /// sha256 (hex) to bytes.
     contents: BTreeMap<String, ByteBuf>,
+    /// The name a primitive gives a file (as written in the scene) to the
+    /// path of its entry: what [`Bundle::raypath`] finds on a worker.
+    #[serde(default)]
+    names: BTreeMap<String, String>,
 }
 
 /// What goes on the wire: the hash and the encoded contents it covers.
@@ -80,60 +91,24 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 impl Bundle {
-    /// Load `files` as `render` does (inline commands run) and bundle the
-    /// expanded scene with the data files it names, read relative to the
-    /// directory of the first file.
+    /// Load `files` as `render` does (inline commands run) with the
+    /// default load options, and bundle the expanded scene with the files
+    /// it names, found in the working directory ([`RayPath::default`]).
     pub fn from_scene(files: &[PathBuf]) -> Result<Bundle, BundleError> {
         Bundle::from_scene_with(files, &LoadOptions::default())
     }
 
-    /// [`Bundle::from_scene`] with load options (`-skip-unsupported`).
+    /// [`Bundle::from_scene`] with load options (`-skip-unsupported`, and
+    /// the RAYPATH both `!xform` and the named files are found along).
     pub fn from_scene_with(files: &[PathBuf], opts: &LoadOptions) -> Result<Bundle, BundleError> {
         let loaded = scene::load_files(files, opts)?;
-        Bundle::from_loaded(&loaded.scene, files)
+        Bundle::from_loaded(&loaded.scene, &opts.raypath)
     }
 
-    /// Bundle a scene already loaded from `files` (its inline commands
-    /// run once, by that load): the data files are read relative to the
-    /// directory of the first file.
-    pub fn from_loaded(scene: &SceneDescription, files: &[PathBuf]) -> Result<Bundle, BundleError> {
-        let base = files
-            .first()
-            .and_then(|f| f.parent())
-            .unwrap_or(Path::new(""));
-        Bundle::from_description(scene, base)
-    }
-
-    /// Bundle a loaded scene; the data files its primitives name are read
-    /// relative to `base`. A name that is absolute or leaves `base` (`..`)
-    /// is an error: workers see only what is inside their bundle.
-    pub fn from_description(scene: &SceneDescription, base: &Path) -> Result<Bundle, BundleError> {
-        let mut files: BTreeMap<String, Vec<u8>> = BTreeMap::new();
-        for p in &scene.primitives {
-            for name in named_files(p.ptype.name(), &p.sargs) {
-                if files.contains_key(name) {
-                    continue;
-                }
-                check_path(name).map_err(|problem| BundleError::DataFilePath {
-                    span: p.span.clone(),
-                    ptype: p.ptype.to_string(),
-                    name: p.name.clone(),
-                    path: name.to_string(),
-                    problem,
-                })?;
-                let bytes = std::fs::read(base.join(name)).map_err(|source| {
-                    BundleError::DataFileUnreadable {
-                        span: p.span.clone(),
-                        ptype: p.ptype.to_string(),
-                        name: p.name.clone(),
-                        path: name.to_string(),
-                        source,
-                    }
-                })?;
-                files.insert(name.to_string(), bytes);
-            }
-        }
-        Bundle::from_parts(write_rad(scene), files)
+    /// Bundle a scene already loaded (its inline commands run once, by
+    /// that load) with the files it names, found along `raypath`.
+    pub fn from_loaded(scene: &SceneDescription, raypath: &RayPath) -> Result<Bundle, BundleError> {
+        Bundle::from_files(scene, &scene_files(scene, raypath)?)
     }
 
     /// A bundle of scene text and files (path to bytes), checked as
@@ -143,6 +118,16 @@ impl Bundle {
     pub fn from_parts(
         scene: String,
         files: impl IntoIterator<Item = (String, Vec<u8>)>,
+    ) -> Result<Bundle, BundleError> {
+        Bundle::assemble(scene, files, BTreeMap::new())
+    }
+
+    /// [`Bundle::from_parts`] with the table of names (name to entry
+    /// path) a worker's [`Bundle::raypath`] finds.
+    fn assemble(
+        scene: String,
+        files: impl IntoIterator<Item = (String, Vec<u8>)>,
+        names: BTreeMap<String, String>,
     ) -> Result<Bundle, BundleError> {
         let mut entries = Vec::new();
         let mut contents = BTreeMap::new();
@@ -160,6 +145,7 @@ impl Bundle {
             scene,
             entries,
             contents,
+            names,
         };
         contents.check()?;
         let encoded =
@@ -260,8 +246,8 @@ fn decode_exact<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, Bundl
 
 impl Contents {
     /// Paths allowed, unique, sorted and not inside one another; every
-    /// content matches its address and is used; every entry's content is
-    /// there.
+    /// name stands for an entry; every content matches its address and is
+    /// used; every entry's content is there.
     fn check(&self) -> Result<(), BundleError> {
         let mut previous: Option<&str> = None;
         for e in &self.entries {
@@ -300,6 +286,21 @@ impl Contents {
                     });
                 }
             }
+        }
+        for (name, path) in &self.names {
+            let problem = if name.is_empty() {
+                "is empty"
+            } else if name.contains('\0') {
+                "contains a NUL byte"
+            } else if !names.contains(path.as_str()) {
+                "stands for no entry"
+            } else {
+                continue;
+            };
+            return Err(BundleError::BadName {
+                name: name.clone(),
+                problem,
+            });
         }
         for (sha, bytes) in &self.contents {
             let found = sha256_hex(bytes);

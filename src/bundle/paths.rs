@@ -1,12 +1,14 @@
-//! Which string arguments of a primitive name files (after Radiance's
-//! reference manual: function files, data files, pictures, fonts, octrees),
-//! and the one form of path a bundle allows.
+//! Which string arguments of a primitive name files, and of what kind
+//! (after Radiance's reference manual: function files, data files,
+//! pictures, fonts, text, octrees, meshes, BSDFs), and the one form of
+//! path a bundle's entries take.
 //!
-//! Radiance reads these files itself at render time (its getpath.c search
-//! of RAYPATH). A bundle carries them instead, so every named file must be
-//! a relative path below the scene's directory.
+//! Radiance reads these files itself at render time, finding them along
+//! RAYPATH (getpath.c). A bundle carries the copies the server found
+//! (`files.rs`), under entry paths of its own making.
 
 use super::error::PathProblem;
+use crate::scene::FileKind;
 
 /// Longest entry path a bundle takes, in bytes.
 pub const MAX_PATH_BYTES: usize = 1024;
@@ -42,30 +44,35 @@ pub fn check_path(path: &str) -> Result<(), PathProblem> {
 }
 
 /// The indices in `sargs` of the arguments of a `ptype` primitive that
-/// name files. A transform that xform appends comes after them, so the
-/// indices hold for transformed primitives too.
-fn file_args(ptype: &str, sargs: &[String]) -> Vec<usize> {
-    let fixed: &[usize] = match ptype {
+/// name files, with the kind of each. A transform that xform appends
+/// comes after them, so the indices hold for transformed primitives too.
+fn file_args(ptype: &str, sargs: &[String]) -> Vec<(usize, FileKind)> {
+    use FileKind::{Bsdf, Data, Function as F, Mesh, Octree, Picture};
+    let fixed: &[(usize, FileKind)] = match ptype {
         // refl funcfile ...
-        "brightfunc" | "plasfunc" | "metfunc" | "transfunc" => &[1],
+        "brightfunc" | "plasfunc" | "metfunc" | "transfunc" => &[(1, F)],
         // func datafile funcfile ...
-        "brightdata" | "plasdata" | "metdata" | "transdata" => &[1, 2],
+        "brightdata" | "plasdata" | "metdata" | "transdata" => &[(1, Data), (2, F)],
         // three functions (or ux uy uz) then funcfile ...
-        "texfunc" | "colorfunc" | "plastic2" | "metal2" | "trans2" | "ashik2" | "mixfunc" => &[3],
+        "texfunc" | "colorfunc" | "plastic2" | "metal2" | "trans2" | "ashik2" | "mixfunc" => {
+            &[(3, F)]
+        }
         // three functions, three data files, funcfile ...
-        "colordata" | "texdata" => &[3, 4, 5, 6],
+        "colordata" | "texdata" => &[(3, Data), (4, Data), (5, Data), (6, F)],
         // three functions (or foreground background func), file, funcfile
-        "colorpict" | "mixpict" | "mixdata" => &[3, 4],
+        "colorpict" | "mixpict" => &[(3, Picture), (4, F)],
+        "mixdata" => &[(3, Data), (4, F)],
         // nine reflectances and transmittances, funcfile ...
-        "BRTDfunc" => &[9],
+        "BRTDfunc" => &[(9, F)],
         // thick BSDFfile ux uy uz funcfile ...
-        "BSDF" => &[1, 5],
+        "BSDF" => &[(1, Bsdf), (5, F)],
         // BSDFfile ux uy uz funcfile ...
-        "aBSDF" => &[0, 4],
-        "prism1" => &[5],
-        "prism2" => &[8],
+        "aBSDF" => &[(0, Bsdf), (4, F)],
+        "prism1" => &[(5, F)],
+        "prism2" => &[(8, F)],
         // octree or mesh file, transform
-        "instance" | "mesh" => &[0],
+        "instance" => &[(0, Octree)],
+        "mesh" => &[(0, Mesh)],
         // fontfile, then a text file or "." and the text itself
         "brighttext" | "colortext" => return text_args(0, sargs),
         "mixtext" => return text_args(2, sargs),
@@ -76,21 +83,29 @@ fn file_args(ptype: &str, sargs: &[String]) -> Vec<usize> {
 
 /// A text pattern's font file at `font`, and its text file after it unless
 /// that is `.` (the text then follows as words).
-fn text_args(font: usize, sargs: &[String]) -> Vec<usize> {
+fn text_args(font: usize, sargs: &[String]) -> Vec<(usize, FileKind)> {
     match sargs.get(font + 1).map(String::as_str) {
-        Some(".") | None => vec![font],
-        Some(_) => vec![font, font + 1],
+        Some(".") | None => vec![(font, FileKind::Font)],
+        Some(_) => vec![(font, FileKind::Font), (font + 1, FileKind::Text)],
     }
 }
 
 /// The file names a `ptype` primitive with string arguments `sargs`
 /// reads, in argument order. `.` (no function file) is left out.
 pub fn named_files<'a>(ptype: &str, sargs: &'a [String]) -> Vec<&'a str> {
+    named_files_kinds(ptype, sargs)
+        .into_iter()
+        .map(|(name, _)| name)
+        .collect()
+}
+
+/// [`named_files`] with the kind of file each argument names (the word
+/// Radiance's "cannot find" messages use).
+pub fn named_files_kinds<'a>(ptype: &str, sargs: &'a [String]) -> Vec<(&'a str, FileKind)> {
     file_args(ptype, sargs)
         .into_iter()
-        .filter_map(|i| sargs.get(i))
-        .map(String::as_str)
-        .filter(|s| *s != ".")
+        .filter_map(|(i, kind)| Some((sargs.get(i)?.as_str(), kind)))
+        .filter(|(s, _)| *s != ".")
         .collect()
 }
 
@@ -138,6 +153,25 @@ mod tests {
         assert_eq!(named_files("brighttext", &text), ["helvet.fnt"]);
         let text = s(&["fg", "bg", "helvet.fnt", "words.txt"]);
         assert_eq!(named_files("mixtext", &text), ["helvet.fnt", "words.txt"]);
+        assert_eq!(
+            named_files_kinds("mixtext", &text),
+            [
+                ("helvet.fnt", FileKind::Font),
+                ("words.txt", FileKind::Text)
+            ]
+        );
+        assert_eq!(
+            named_files_kinds("colorpict", &pict),
+            [
+                ("wood.hdr", FileKind::Picture),
+                ("picture.cal", FileKind::Function)
+            ]
+        );
+        let data = s(&["f", "sky.dat", "sky.cal"]);
+        assert_eq!(
+            named_files_kinds("brightdata", &data),
+            [("sky.dat", FileKind::Data), ("sky.cal", FileKind::Function)]
+        );
         assert!(named_files("plastic", &[]).is_empty());
         assert!(named_files("mirror", &s(&["alt"])).is_empty());
         // Too few arguments name what is there (the loader reports counts).

@@ -10,7 +10,7 @@ use super::settings::settings;
 use super::stats::{RenderStats, Reporter};
 use super::words::SplitArgs;
 use crate::ambient::AmbientList;
-use crate::bundle::Bundle;
+use crate::bundle::{self, Bundle, SceneFile};
 use crate::farm::{
     bar_estimates, render_farm, thread_cpu_seconds, CostMapFile, JobSetup, PixelCosts,
     RenderSettings,
@@ -20,7 +20,7 @@ use crate::image::Image;
 use crate::pict;
 use crate::raytrace::RayCounts;
 use crate::render::{render_frame, render_frame_threads, FrameProgress, FrameRays, Renderer};
-use crate::scene::{self, LoadOptions};
+use crate::scene;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::atomic::Ordering;
@@ -54,15 +54,13 @@ pub fn render(args: &RenderArgs, split: &SplitArgs) -> Result<(), RenderError> {
     let settings = settings(args, split)?;
     let views = &settings.views;
     let outputs = output::frame_paths(args.output.as_deref(), views.len())?;
-    let loaded = scene::load_files(
-        &args.scenes,
-        &LoadOptions {
-            skip_unsupported: settings.skip_unsupported,
-        },
-    )?;
+    let loaded = scene::load_files(&args.scenes, &settings.load_options())?;
     for w in &loaded.warnings {
         eprintln!("render: warning: {w}");
     }
+    // Once, before any client renders: every file the scene names is
+    // found along RAYPATH (or the render stops here, naming it).
+    let files = bundle::scene_files(&loaded.scene, &settings.raypath)?;
     let renderer = settings.renderer(loaded.scene)?;
     let scene_name = args
         .scenes
@@ -78,7 +76,7 @@ pub fn render(args: &RenderArgs, split: &SplitArgs) -> Result<(), RenderError> {
     let (images, counts, nonfinite) = if args.farm.strategy.is_some() {
         let replicas = client_renderers(args, &settings, &renderer)?;
         let setup = match args.farm.listen.listen {
-            Some(_) => Some(job_setup(args, &settings, &renderer)?),
+            Some(_) => Some(job_setup(args, &settings, &renderer, &files)?),
             None => None,
         };
         let costs = farm_costs(args, &settings)?;
@@ -140,6 +138,7 @@ fn job_setup(
     args: &RenderArgs,
     settings: &RenderSettings,
     renderer: &Renderer,
+    files: &[SceneFile],
 ) -> Result<JobSetup, RenderError> {
     if args.af.is_some() {
         return Err(RenderError::AmbientFileWithListen);
@@ -147,7 +146,7 @@ fn job_setup(
     if settings.ambient.list != AmbientList::All {
         return Err(RenderError::AmbientListWithListen);
     }
-    let bundle = Bundle::from_loaded(&renderer.scene, &args.scenes)?;
+    let bundle = Bundle::from_files(&renderer.scene, files)?;
     Ok(JobSetup::new(&bundle, settings))
 }
 

@@ -2,7 +2,8 @@
 //! reading: `getrenderopt`, `getviewopt`, rpict.c's `-S` view sequence):
 //! the view options applied in order, the view sequence, the shading
 //! options checked, the ambient options applied in order, the picture's
-//! resolution fitted to the view. Everything after this reads the typed
+//! resolution fitted to the view, and the library path from `RAYPATH`
+//! (getrlibpath). Everything after this reads the typed
 //! settings; nothing parses an option word again.
 
 use super::args::RenderArgs;
@@ -12,6 +13,7 @@ use crate::ambient::AmbientParams;
 use crate::farm::RenderSettings;
 use crate::pict::PictParams;
 use crate::raytrace::RenderOptions;
+use crate::scene::RayPath;
 use crate::view::View;
 
 /// The settings of the render the arguments describe.
@@ -41,6 +43,9 @@ pub fn settings(args: &RenderArgs, split: &SplitArgs) -> Result<RenderSettings, 
         ambient_batch: args.farm.ambient_batch,
         // For timing the cache against none; read here, never in the library.
         shadow_cache: std::env::var_os("RADFARM_SHADOW_CACHE").is_none_or(|v| v != "0"),
+        // Radiance's rule: RAYPATH, else its default; read here, never in
+        // the library, and on the server only (a worker uses its bundle).
+        raypath: RayPath::from_env(),
     })
 }
 

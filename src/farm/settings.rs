@@ -1,7 +1,8 @@
 //! Every rpict setting a render client needs besides the scene, as typed
 //! data: the shading options (`-d* -s* -l* -av -i -bv`), the ambient
 //! parameters (`-a*`), the frames' views (`-v*`, `--views`), the pixel
-//! sampling (`-x -y -ps -pt -pj`) and the seed. The command line builds it
+//! sampling (`-x -y -ps -pt -pj`), the seed and the library path
+//! (`RAYPATH`) files are found along. The command line builds it
 //! once; local clients take it as it is and a worker receives it in its
 //! [`super::JobSetup`], so no worker parses an option word (rpiece's
 //! counterpart: every process reading the same options).
@@ -11,7 +12,7 @@ use crate::ambient::AmbientParams;
 use crate::pict::PictParams;
 use crate::raytrace::RenderOptions;
 use crate::render::{seeded_frame, Renderer};
-use crate::scene::SceneDescription;
+use crate::scene::{LoadOptions, RayPath, SceneDescription};
 use crate::view::View;
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +43,12 @@ pub struct RenderSettings {
     /// first (Radiance's shadow cache); it changes no picture, only the
     /// time. The command line turns it off with `RADFARM_SHADOW_CACHE=0`.
     pub shadow_cache: bool,
+    /// Where the renderer finds the function, data, picture and font
+    /// files the scene names (Radiance's RAYPATH). The command line takes
+    /// the environment's; a worker replaces the server's with the path of
+    /// its unpacked bundle ([`RayPath::bundled`]) before building its
+    /// renderer, so it never reads its own machine's files.
+    pub raypath: RayPath,
 }
 
 impl Default for RenderSettings {
@@ -63,6 +70,7 @@ impl Default for RenderSettings {
             share_ambient: true,
             ambient_batch: 16,
             shadow_cache: true,
+            raypath: RayPath::default(),
         }
     }
 }
@@ -71,10 +79,19 @@ impl RenderSettings {
     /// The renderer of `scene` with these shading options and, when
     /// `-ab` is above 0, its ambient calculation (an empty cache).
     pub fn renderer(&self, scene: SceneDescription) -> Result<Renderer, FarmError> {
-        let mut r = Renderer::new(scene, self.options.clone())?;
+        let mut r = Renderer::with_raypath(scene, self.options.clone(), self.raypath.clone())?;
         r.set_ambient(self.ambient.clone());
         r.set_shadow_cache(self.shadow_cache);
         Ok(r)
+    }
+
+    /// How the scene is loaded for this render: unsupported types skipped
+    /// or not, and `!xform` finding its files along [`Self::raypath`].
+    pub fn load_options(&self) -> LoadOptions {
+        LoadOptions {
+            skip_unsupported: self.skip_unsupported,
+            raypath: self.raypath.clone(),
+        }
     }
 
     /// The frame part of the random keys of frame `frame` (`--seed`).
@@ -108,6 +125,7 @@ mod tests {
         let s = RenderSettings {
             views: vec![view],
             seed: 7,
+            raypath: RayPath::parse(".:/usr/local/lib/ray:lib"),
             ..RenderSettings::default()
         };
         let bytes = rmp_serde::to_vec(&s).unwrap();

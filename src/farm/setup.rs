@@ -12,7 +12,6 @@
 
 use super::{FarmError, FarmRenderer, RenderSettings};
 use crate::bundle::{load_unpacked_with, Bundle};
-use crate::scene::LoadOptions;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Arc;
@@ -62,16 +61,18 @@ impl JobSetup {
 
     /// On a worker: unpacks the bundle into `cache`, loads the scene
     /// (running no command) and builds the client's renderer from the
-    /// settings as they came.
+    /// settings as they came, except the library path: the server's is
+    /// replaced by the bundle's ([`Bundle::raypath`]), so the worker
+    /// reads the files the server found and nothing of its own machine.
     pub fn renderer(&self, cache: &Path) -> Result<Arc<FarmRenderer>, FarmError> {
-        let settings = &self.settings;
-        settings.check()?;
+        self.settings.check()?;
         let bundle = Bundle::from_bytes(&self.bundle)?;
         let scene_file = bundle.unpack(cache)?;
-        let opts = LoadOptions {
-            skip_unsupported: settings.skip_unsupported,
+        let settings = &RenderSettings {
+            raypath: bundle.raypath(&scene_file),
+            ..self.settings.clone()
         };
-        let loaded = load_unpacked_with(&scene_file, &opts)?;
+        let loaded = load_unpacked_with(&scene_file, &settings.load_options())?;
         let renderer = settings.renderer(loaded.scene)?;
         let farm = FarmRenderer::new(Arc::new(renderer), settings.clone());
         if settings.share_ambient {
@@ -84,6 +85,7 @@ impl JobSetup {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::RayPath;
     use crate::view::View;
 
     #[test]
@@ -103,11 +105,75 @@ mod tests {
         assert_eq!(back, setup);
         let cache = tempfile::tempdir().unwrap();
         let farm = back.renderer(cache.path()).unwrap();
-        assert_eq!(farm.settings, settings);
+        let unpacked = cache
+            .path()
+            .join(bundle.hash())
+            .join(crate::bundle::MAIN_SCENE);
+        let bundled = RenderSettings {
+            raypath: bundle.raypath(&unpacked),
+            ..settings.clone()
+        };
+        assert_eq!(farm.settings, bundled, "all as sent but the library path");
+        assert!(farm.renderer.raypath.is_bundled());
         assert_eq!(farm.renderer.opts, settings.options);
         let calc = farm.renderer.ambient.as_ref().expect("-ab 1 has a cache");
         assert_eq!(calc.params.bounces, 1);
         let e = JobSetup::from_bytes(b"\x01").unwrap_err().to_string();
         assert!(e.starts_with("undecodable job setup: "), "{e}");
+    }
+
+    /// A primitive naming `file` as its function file, at `scene.rad:2:1`.
+    fn skyfunc(file: &str) -> crate::scene::Primitive {
+        let span = crate::scene::Span {
+            file: "scene.rad".into(),
+            line: 2,
+            col: 1,
+        };
+        let sargs = vec!["skybright".to_string(), file.to_string()];
+        let t = crate::scene::PrimType::Brightfunc;
+        crate::scene::Primitive::new(None, t, "skyfunc", sargs, vec![], vec![], span).unwrap()
+    }
+
+    #[test]
+    fn a_worker_finds_the_servers_files_in_its_bundle_and_nothing_of_its_own() {
+        // The server's library and, on the "worker's machine", a directory
+        // with other files by the same names (the server's RAYPATH, sent
+        // in the settings, names it; the worker must not look there).
+        let server_lib = tempfile::tempdir().unwrap();
+        std::fs::write(server_lib.path().join("sky.cal"), "server sky").unwrap();
+        std::fs::write(server_lib.path().join("rayinit.cal"), "server init").unwrap();
+        let elsewhere = tempfile::tempdir().unwrap();
+        for name in ["sky.cal", "rayinit.cal", "other.cal"] {
+            std::fs::write(elsewhere.path().join(name), "worker's own").unwrap();
+        }
+        let scene = crate::scene::SceneDescription {
+            primitives: vec![skyfunc("sky.cal")],
+        };
+        let server_path = RayPath::new(vec![server_lib.path().to_path_buf()]);
+        let bundle = Bundle::from_loaded(&scene, &server_path).unwrap();
+        let settings = RenderSettings {
+            views: vec![View::default()],
+            skip_unsupported: true,
+            raypath: RayPath::new(vec![elsewhere.path().to_path_buf()]),
+            ..RenderSettings::default()
+        };
+        let setup = JobSetup::from_bytes(&JobSetup::new(&bundle, &settings).to_bytes()).unwrap();
+        let cache = tempfile::tempdir().unwrap();
+        let farm = setup.renderer(cache.path()).unwrap();
+        let rp = &farm.renderer.raypath;
+        let read = |name: &str| std::fs::read_to_string(rp.find(name).unwrap()).unwrap();
+        assert_eq!(read("sky.cal"), "server sky");
+        assert_eq!(read("rayinit.cal"), "server init");
+        assert!(rp.find("sky.cal").unwrap().starts_with(cache.path()));
+        assert_eq!(rp.find("other.cal"), None);
+        let abs = elsewhere.path().join("other.cal");
+        assert_eq!(rp.find(abs.to_str().unwrap()), None);
+        assert_eq!(
+            rp.find_for("other.cal", crate::scene::FileKind::Data, &skyfunc("x"))
+                .unwrap_err()
+                .to_string(),
+            "scene.rad:2:1: brightfunc \"skyfunc\": cannot find data file \"other.cal\" \
+             (not in the job's bundle)"
+        );
     }
 }

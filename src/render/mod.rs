@@ -25,7 +25,7 @@ use crate::material::{MaterialTable, ShadeEnv};
 use crate::pict::PixelSource;
 use crate::random::RandomKey;
 use crate::raytrace::{count, Ray, RayState, RenderOptions, SurfaceHit, Tracer};
-use crate::scene::{PrimIndex, SceneDescription, SceneError};
+use crate::scene::{PrimIndex, RayPath, SceneDescription, SceneError};
 use crate::source::SourceSet;
 use crate::view::View;
 use trace::BvhTracer;
@@ -49,11 +49,24 @@ pub struct Renderer {
     pub shadow_cache: bool,
     /// The surfaces the shadow cache may remember.
     blockers: obstruct::Blockers,
+    /// Where the scene's function, data, picture and font files are
+    /// found (RAYPATH; on a worker, its unpacked bundle).
+    pub raypath: RayPath,
 }
 
 impl Renderer {
-    /// Builds the geometry, material table and light sources of a scene.
+    /// Builds the geometry, material table and light sources of a scene,
+    /// finding library files in the working directory alone.
     pub fn new(scene: SceneDescription, opts: RenderOptions) -> Result<Self, SceneError> {
+        Renderer::with_raypath(scene, opts, RayPath::default())
+    }
+
+    /// [`Renderer::new`] finding the files the scene names along `raypath`.
+    pub fn with_raypath(
+        scene: SceneDescription,
+        opts: RenderOptions,
+        raypath: RayPath,
+    ) -> Result<Self, SceneError> {
         let geometry = Geometry::build(&scene)?;
         let materials = MaterialTable::build(&scene)?;
         let surface_mods: Vec<_> = geometry
@@ -93,6 +106,7 @@ impl Renderer {
             ambient: None,
             shadow_cache: true,
             blockers,
+            raypath,
         })
     }
 

@@ -1,6 +1,7 @@
 //! Scene errors: every one says where (`file:line:col`), which primitive
 //! (type and identifier) and what is wrong, like Radiance's `objerror`.
 
+use super::raypath::FileKind;
 use super::{PrimType, Primitive, Span};
 
 /// An error reading or checking a scene.
@@ -115,6 +116,25 @@ pub enum SceneErrorKind {
     /// A scene file (given or named by an inline command) that does not exist.
     #[error("cannot open scene file \"{path}\": no such file")]
     FileNotFound { path: String },
+    /// A file a primitive reads that is nowhere on the library path
+    /// (Radiance's "cannot find function file" and its kin).
+    #[error("{ptype} \"{name}\": cannot find {what} \"{file}\" ({searched})")]
+    FileNotOnPath {
+        ptype: PrimType,
+        name: String,
+        what: FileKind,
+        file: String,
+        /// `RAYPATH a:b`, or that a worker's bundle lacks it.
+        searched: String,
+    },
+    /// A scene file an in-process command reads that is nowhere on the
+    /// library path (xform's "cannot find file").
+    #[error("{program}: cannot find scene file \"{file}\" ({searched})")]
+    SceneFileNotOnPath {
+        program: &'static str,
+        file: String,
+        searched: String,
+    },
     /// A scene file that exists but cannot be read.
     #[error("cannot read scene file \"{path}\": {reason}")]
     FileUnreadable { path: String, reason: String },

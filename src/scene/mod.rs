@@ -29,7 +29,7 @@ mod xform;
 pub use args::{ArgList, CountError, SurfaceArgs};
 pub use error::{SceneError, SceneErrorKind};
 pub use parser::CommandPolicy;
-pub use raypath::RayPath;
+pub use raypath::{FileKind, RayPath};
 pub use types::{Kind, PrimType};
 pub use write::write_rad;
 
@@ -45,6 +45,9 @@ pub struct LoadOptions {
     /// Leave out primitives of types radfarm does not render (one warning
     /// per type) instead of failing.
     pub skip_unsupported: bool,
+    /// Where `!xform` finds the scene files it names (Radiance's xform
+    /// searches RAYPATH); the default is the file's directory alone.
+    pub raypath: RayPath,
 }
 
 /// A loaded scene and the warnings loading it gave.
@@ -67,6 +70,7 @@ pub const MAX_PRIMITIVES_SANDBOXED: usize = 1_000_000;
 /// each inline command that succeeded but wrote one.
 pub fn load_files(paths: &[impl AsRef<Path>], opts: &LoadOptions) -> Result<Loaded, SceneError> {
     let mut reader = Reader::new(CommandPolicy::All, MAX_PRIMITIVES);
+    reader.raypath = opts.raypath.clone();
     let mut resolver = Resolver::new(opts.skip_unsupported);
     for path in paths {
         let path = path.as_ref();
@@ -109,6 +113,7 @@ pub fn parse_str_with(
         CommandPolicy::InProcessOnly => MAX_PRIMITIVES_SANDBOXED,
     };
     let mut reader = Reader::new(policy, limit);
+    reader.raypath = opts.raypath.clone();
     let mut resolver = Resolver::new(opts.skip_unsupported);
     let dir = Path::new(file).parent().unwrap_or(Path::new(""));
     reader.read_text(text, Arc::from(file), dir, 0, &mut |p| resolver.add(p))?;

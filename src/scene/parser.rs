@@ -47,6 +47,8 @@ pub struct Reader {
     pub policy: CommandPolicy,
     /// What successful inline commands wrote to stderr, one line each.
     pub warnings: Vec<String>,
+    /// Where an in-process `xform` finds the files it names.
+    pub raypath: super::RayPath,
     limit: usize,
     made: usize,
 }
@@ -58,6 +60,7 @@ impl Reader {
         Reader {
             policy,
             warnings: Vec::new(),
+            raypath: super::RayPath::default(),
             limit,
             made: 0,
         }

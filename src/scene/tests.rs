@@ -43,6 +43,7 @@ fn arguments_and_spans() {
         "t.rad",
         &LoadOptions {
             skip_unsupported: true,
+            ..LoadOptions::default()
         },
     )
     .unwrap();
@@ -131,6 +132,7 @@ fn skipping_unsupported_types() {
         "t.rad",
         &LoadOptions {
             skip_unsupported: true,
+            ..LoadOptions::default()
         },
     )
     .unwrap();

@@ -3,8 +3,14 @@
 //! joined with `.`), `-c`, `-e`, `-I`, then the transform `-t x y z`,
 //! `-rx/-ry/-rz deg`, `-s f`, `-mx/-my/-mz`, `-i N` (repeat what follows N
 //! times), `-a N` (N copies, the k-th with `-i k`, named `a<k>` or
-//! `<name>.<k>`), then files, read relative to the directory of the file
-//! holding the command (or the previous pipeline stage's output).
+//! `<name>.<k>`), then files (or the previous pipeline stage's output).
+//! Like xform's `openmain`, a file is found along the library path
+//! (`getpath` with RAYPATH, no `.rad` added): a name that is absolute or
+//! starts with `.` or `~` as it is, any other searched in the load's
+//! [`RayPath`](super::RayPath) directories. xform runs as if started in
+//! the directory of the file holding the command (where the other inline
+//! commands run), so `.` and relative directories of the path, and
+//! `./`-names, start there.
 //!
 //! Like xform, `-n` prefixes and `-m` replace only on surfaces; transforms
 //! apply to points (with translation), vectors (without) and radii (by the
@@ -83,7 +89,7 @@ fn run_args(
         return emit(ctx, &opts, input, out);
     }
     for file in &opts.files {
-        let path = ctx.dir.join(file);
+        let path = find(ctx, file)?;
         if !cache.contains_key(&path) {
             let mut prims = Vec::new();
             ctx.reader
@@ -96,6 +102,22 @@ fn run_args(
         emit(ctx, &opts, &cache[&path], out)?;
     }
     Ok(())
+}
+
+/// The scene file `name` of an xform command, found along the load's
+/// library path from the command's directory.
+fn find(ctx: &Ctx, name: &str) -> Result<PathBuf, SceneError> {
+    let raypath = &ctx.reader.raypath;
+    raypath.find_from(ctx.dir, name).ok_or_else(|| {
+        SceneError::new(
+            ctx.span.clone(),
+            K::SceneFileNotOnPath {
+                program: "xform",
+                file: name.to_string(),
+                searched: raypath.searched(),
+            },
+        )
+    })
 }
 
 /// Transform `prims` into `out`; a transform that overflows is an error.

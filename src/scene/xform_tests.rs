@@ -2,7 +2,7 @@
 
 use super::super::{parse_str, LoadOptions, SceneDescription};
 use super::*;
-use crate::scene::PrimType;
+use crate::scene::{PrimType, RayPath};
 
 fn words(s: &str) -> Vec<String> {
     s.split_whitespace().map(String::from).collect()
@@ -213,7 +213,7 @@ fn xform_errors() {
     assert_eq!(e("xform -t 1 2 3"), "t.rad:3:1: xform: no input files");
     assert_eq!(
         e("xform -rz 9 no/such.rad"),
-        "t.rad:3:1: cannot open scene file \"no/such.rad\": no such file"
+        "t.rad:3:1: xform: cannot find scene file \"no/such.rad\" (RAYPATH .)"
     );
     assert_eq!(
         e("genbox m b 1 1 1 | xform -s 1e200 -s 1e200"),
@@ -223,4 +223,57 @@ fn xform_errors() {
         "{SCENE}!genbox m b 1 1 1 | xform -i 1000000000000 -rz 90\n"
     ));
     assert_eq!(s.primitives.len(), 8);
+}
+
+#[test]
+fn files_are_found_along_the_library_path_as_named() {
+    let lib = tempfile::tempdir().unwrap();
+    let scene_dir = tempfile::tempdir().unwrap();
+    let wellmade = lib.path().join("source/wellmade");
+    std::fs::create_dir_all(&wellmade).unwrap();
+    std::fs::write(wellmade.join("lamp"), "m sphere bulb 0 0 4 0 0 0 1\n").unwrap();
+    std::fs::write(wellmade.join("shade.rad"), "m sphere s 0 0 4 0 0 0 1\n").unwrap();
+    std::fs::write(
+        scene_dir.path().join("lamp"),
+        "m sphere local 0 0 4 0 0 0 1\n",
+    )
+    .unwrap();
+    let main = scene_dir.path().join("main.rad");
+    let opts = |path: &str| LoadOptions {
+        raypath: RayPath::parse(path),
+        ..LoadOptions::default()
+    };
+    let run = |cmd: &str, path: &str| {
+        let text = format!("{SCENE}!{cmd}\n");
+        parse_str(&text, main.to_str().unwrap(), &opts(path)).map(|l| l.scene)
+    };
+    let libpath = format!(".:{}", lib.path().display());
+    let s = run("xform -t 0 0 96 source/wellmade/lamp", &libpath).unwrap();
+    assert_eq!(s.primitives[2].name, "bulb");
+    assert!(close(&s.primitives[2].rargs, &[0.0, 0.0, 96.0, 1.0]));
+    assert_eq!(
+        *s.primitives[2].span.file,
+        *wellmade.join("lamp").to_string_lossy()
+    );
+    // The path's order decides: "." (the command's directory) first.
+    let s = run("xform lamp", &format!("{}:.", wellmade.display())).unwrap();
+    assert_eq!(s.primitives[2].name, "bulb");
+    let s = run("xform lamp", &format!(".:{}", wellmade.display())).unwrap();
+    assert_eq!(s.primitives[2].name, "local");
+    // A "./" name is not searched; nor is ".rad" added, as in xform.
+    let e = run("xform ./source/wellmade/lamp", &libpath).unwrap_err();
+    let at = main.display();
+    assert_eq!(
+        e.to_string(),
+        format!("{at}:3:1: xform: cannot find scene file \"./source/wellmade/lamp\" (RAYPATH {libpath})")
+    );
+    let e = run("xform source/wellmade/shade", &libpath).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{at}:3:1: xform: cannot find scene file \"source/wellmade/shade\" (RAYPATH {libpath})"
+        )
+    );
+    // Without the library directory on the path the luminaire is not found.
+    assert!(run("xform source/wellmade/lamp", ".").is_err());
 }
