@@ -216,13 +216,11 @@ fn missing_files() {
     let main = dir.path().join("main.rad");
     std::fs::write(&main, format!("{MATS}\n  !xform -t 1 0 0 chair.rad\n")).unwrap();
     let e = load_files(&[&main], &LoadOptions::default()).unwrap_err();
-    let chair = dir.path().join("chair.rad");
     assert_eq!(
         e.to_string(),
         format!(
-            "{}:3:3: cannot open scene file \"{}\": no such file",
+            "{}:3:3: xform: cannot find scene file \"chair.rad\" (RAYPATH .)",
             main.display(),
-            chair.display()
         )
     );
 }

@@ -1,12 +1,14 @@
 //! The in-process `xform` and `genbox` against Radiance's own programs:
 //! the same command gives the same primitives (names, types, modifiers,
-//! coordinates to the 12 digits Radiance prints). Needs ../shared (the
-//! radiance-peer installer); without it the test says so and returns.
+//! coordinates to the 12 digits Radiance prints), and xform finds a file
+//! named relative to a RAYPATH directory as Radiance's does. Needs
+//! ../shared (the radiance-peer installer); without it the test says so
+//! and returns.
 
 mod common;
 use common::radiance_bin;
 
-use radfarm::scene::{parse_str, LoadOptions, SceneDescription};
+use radfarm::scene::{parse_str, LoadOptions, RayPath, SceneDescription};
 use std::path::Path;
 
 const MATS: &str = "void plastic m 0 0 5 .5 .5 .5 0 0\nvoid plastic n 0 0 5 .2 .2 .2 0 0\n";
@@ -28,7 +30,12 @@ const SHAPES: &str = "m polygon quad 0 0 12 0 0 0 1 0 0 1 2 0 0 1 0.5\n\
 fn load(dir: &Path, command: &str) -> SceneDescription {
     let text = format!("{MATS}!{command}\n");
     let main = dir.join("main.rad");
-    match parse_str(&text, main.to_str().unwrap(), &LoadOptions::default()) {
+    // The path Radiance's xform sees: this process's RAYPATH.
+    let opts = LoadOptions {
+        raypath: RayPath::from_env(),
+        ..LoadOptions::default()
+    };
+    match parse_str(&text, main.to_str().unwrap(), &opts) {
         Ok(l) => l.scene,
         Err(e) => panic!("{command}: {e}"),
     }
@@ -89,7 +96,16 @@ fn xform_and_genbox_match_radiance() {
         "!xform -n in -rz 30 -t 1 0 0 ../shapes.rad\n",
     )
     .unwrap();
+    // A luminaire in a library directory outside the scene's, found only
+    // through RAYPATH (no ".rad" is added to a name, by either xform).
+    let lib = tempfile::tempdir().unwrap();
+    let lamps = lib.path().join("source/wellmade");
+    std::fs::create_dir_all(&lamps).unwrap();
+    std::fs::write(lamps.join("lamp"), SHAPES).unwrap();
+    std::env::set_var("RAYPATH", format!(".:{}", lib.path().display()));
     let commands = [
+        "xform -t 0 0 96 source/wellmade/lamp",
+        "xform -n fixture -rz 90 source/wellmade/lamp",
         "genbox m b 1 2 3",
         "genbox m b 1 2 3 -i",
         "genbox m b 2 2 2 -b .25",
