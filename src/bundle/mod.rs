@@ -4,10 +4,10 @@
 //! The server loads the scene with every inline command run (`!xform`,
 //! `!genbox` in-process, others through `sh`), writes the expanded scene as
 //! one text ([`write_rad`](crate::scene::write_rad)), and adds every file
-//! the scene's primitives name, found along the server's RAYPATH as Radiance finds them
-//! ([`scene_files`], with `rayinit.cal`), content-addressed by sha256
-//! under entry paths `raypath/<sha256>`, with the table of the names the
-//! scene gives them. A bundle is hashed over its one canonical MessagePack
+//! the scene's primitives name, found along the server's RAYPATH as
+//! Radiance finds them ([`scene_files`], with `rayinit.cal`),
+//! content-addressed by sha256 under entry paths `raypath/<sha256>`, with
+//! the table of the names the scene gives them. A bundle is hashed over its one canonical MessagePack
 //! encoding; a worker checks that hash and every content address, unpacks
 //! into `cache/<hash>/` ([`Bundle::unpack`], which never writes outside the
 //! cache or follows a symbolic link in it), loads the unpacked scene with
