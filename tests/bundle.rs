@@ -1,21 +1,20 @@
 //! The scene bundle (issue 7 item 4): the conference room shipped as a
-//! bundle renders bit-identically to the original; data files travel by
-//! content address; hostile paths, tampered bytes and inline commands are
-//! refused with their exact messages; and unpacking never writes outside
-//! the cache or follows a link in it.
+//! bundle renders bit-identically to the original; hostile paths, tampered
+//! bytes and inline commands are refused with their exact messages; and
+//! unpacking never writes outside the cache or follows a link in it. The
+//! files found along RAYPATH: tests/bundle_raypath.rs.
 
 mod common;
 
-use radfarm::bundle::{load_unpacked, sha256_hex, Bundle, BundleError, MAIN_SCENE};
+use radfarm::bundle::{load_unpacked, sha256_hex, Bundle, BundleError, BUNDLE_VERSION, MAIN_SCENE};
 use radfarm::raytrace::RenderOptions;
 use radfarm::render::Renderer;
-use radfarm::scene::{PrimType, Primitive, SceneDescription, Span};
+use radfarm::scene::Primitive;
 use serde::Serialize;
 use serde_bytes::ByteBuf;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// The bundle layout written by hand, for bundles `Bundle` would not make.
 #[derive(Serialize)]
@@ -30,13 +29,15 @@ struct RawContents {
     scene: String,
     entries: Vec<RawEntry>,
     contents: BTreeMap<String, ByteBuf>,
+    names: BTreeMap<String, String>,
 }
 
 /// Wire bytes of a bundle with these entries (path, bytes), with a hash
 /// that matches, so that only the checks after the hash can refuse it.
 fn raw_bundle(scene: &str, files: &[(&str, &[u8])]) -> Vec<u8> {
     let contents = RawContents {
-        version: 1,
+        version: BUNDLE_VERSION,
+        names: BTreeMap::new(),
         scene: scene.to_string(),
         entries: files
             .iter()
@@ -312,65 +313,4 @@ fn a_worker_runs_no_inline_command() {
         )
     );
     assert!(!ran.exists(), "the command did not run");
-}
-
-fn prim(ptype: &str, name: &str, sargs: &[&str], rargs: &[f64]) -> Primitive {
-    let ptype = PrimType::from_name(ptype).unwrap();
-    let sargs = sargs.iter().map(|s| s.to_string()).collect();
-    let span = Span {
-        file: Arc::from("room.rad"),
-        line: 3,
-        col: 1,
-    };
-    Primitive::new(None, ptype, name, sargs, vec![], rargs.to_vec(), span).unwrap()
-}
-
-#[test]
-fn data_files_travel_by_content_address() {
-    let base = tempfile::tempdir().unwrap();
-    fs::create_dir(base.path().join("tex")).unwrap();
-    fs::write(base.path().join("tex/wood.hdr"), b"#?RADIANCE\n").unwrap();
-    fs::write(base.path().join("picture.cal"), b"u = Px;").unwrap();
-    let pict = ["red", "grn", "blu", "tex/wood.hdr", "picture.cal", "u", "v"];
-    let func = ["refl", "picture.cal"];
-    let scene = SceneDescription {
-        primitives: vec![
-            prim("colorpict", "wood", &pict, &[]),
-            prim("brightfunc", "dim", &func, &[]),
-            prim("plastic", "m", &[], &[1.0, 1.0, 1.0, 0.0, 0.0]),
-        ],
-    };
-    let bundle = Bundle::from_description(&scene, base.path()).unwrap();
-    assert_eq!(bundle.files(), [("picture.cal", 7), ("tex/wood.hdr", 11)]);
-    let cache = tempfile::tempdir().unwrap();
-    let main = Bundle::from_bytes(&bundle.to_bytes())
-        .unwrap()
-        .unpack(cache.path())
-        .unwrap();
-    let dir = main.parent().unwrap();
-    assert_eq!(fs::read(dir.join("tex/wood.hdr")).unwrap(), b"#?RADIANCE\n");
-    assert_eq!(fs::read(dir.join("picture.cal")).unwrap(), b"u = Px;");
-
-    let mut bad = scene.clone();
-    bad.primitives[1].sargs[1] = "../secret.cal".to_string();
-    assert_eq!(
-        Bundle::from_description(&bad, base.path())
-            .unwrap_err()
-            .to_string(),
-        r#"room.rad:3:1: brightfunc "dim" names data file "../secret.cal", which contains "..""#
-    );
-    bad.primitives[1].sargs[1] = "/etc/passwd".to_string();
-    assert_eq!(
-        Bundle::from_description(&bad, base.path())
-            .unwrap_err()
-            .to_string(),
-        r#"room.rad:3:1: brightfunc "dim" names data file "/etc/passwd", which is absolute"#
-    );
-    bad.primitives[1].sargs[1] = "gone.cal".to_string();
-    assert_eq!(
-        Bundle::from_description(&bad, base.path())
-            .unwrap_err()
-            .to_string(),
-        r#"room.rad:3:1: brightfunc "dim" names data file "gone.cal": No such file or directory (os error 2)"#
-    );
 }

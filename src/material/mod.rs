@@ -152,10 +152,10 @@ pub struct MaterialTable {
 
 impl MaterialTable {
     /// Reads every material of the scene, and its patterns with files
-    /// found on the `RAYPATH` of the environment; the first bad one is an
+    /// found in the working directory; the first bad one is an
     /// error.
     pub fn build(scene: &SceneDescription) -> Result<Self, SceneError> {
-        MaterialTable::build_with(scene, &RayPath::from_env())
+        MaterialTable::build_with(scene, &RayPath::default())
     }
 
     /// [`MaterialTable::build`] with files found on `raypath`.

@@ -8,8 +8,11 @@
 use super::func::{inverse, FuncMod};
 use super::{Pattern, PatternTable};
 use crate::cal::{CalError, Compiled, Def, Program};
+use crate::scene::raypath::FileKind;
 use crate::scene::xf::{parse_xf, Xf};
-use crate::scene::{PrimIndex, PrimType, Primitive, RayPath, SceneDescription, SceneError};
+use crate::scene::{
+    PrimIndex, PrimType, Primitive, RayPath, SceneDescription, SceneError, SceneErrorKind,
+};
 use rustc_hash::FxHashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -22,8 +25,12 @@ pub const RAYINIT: &str = "rayinit.cal";
 /// location, type and name.
 #[derive(Debug, thiserror::Error)]
 pub enum PatternError {
-    #[error("cannot find function file \"{name}\" (RAYPATH {path})")]
-    NotFound { name: String, path: String },
+    #[error("cannot find {what} \"{name}\" ({searched})")]
+    NotFound {
+        what: FileKind,
+        name: String,
+        searched: String,
+    },
     #[error("cannot read function file \"{}\": {reason}", file.display())]
     Unreadable { file: PathBuf, reason: String },
     #[error("{0}")]
@@ -39,7 +46,26 @@ pub enum PatternError {
 impl PatternError {
     /// This error as a scene error of primitive `p`.
     pub fn at(self, p: &Primitive) -> SceneError {
-        SceneError::bad_arguments(p, self.to_string())
+        let (ptype, name) = (p.ptype, p.name.clone());
+        let kind = match self {
+            PatternError::NotFound {
+                what,
+                name: file,
+                searched,
+            } => SceneErrorKind::FileNotOnPath {
+                ptype,
+                name,
+                what,
+                file,
+                searched,
+            },
+            e => SceneErrorKind::Function {
+                ptype,
+                name,
+                reason: e.to_string(),
+            },
+        };
+        SceneError::new(p.span.clone(), kind)
     }
 }
 
@@ -77,8 +103,9 @@ impl<'a> FuncLoader<'a> {
             .raypath
             .find(name)
             .ok_or_else(|| PatternError::NotFound {
+                what: FileKind::Function,
                 name: name.into(),
-                path: self.raypath.display(),
+                searched: self.raypath.searched(),
             })?;
         let text = std::fs::read_to_string(&path).map_err(|e| PatternError::Unreadable {
             file: path.clone(),

@@ -139,40 +139,40 @@ fn bad_setups_are_errors_naming_the_primitive_and_the_file() {
     let b = "void brightfunc sky 2 v sky.cal\n0\n0\n";
     assert_eq!(
         err(b, &[RAYINIT]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": \
+        "test.rad:1:1: brightfunc \"sky\": \
          cannot find function file \"sky.cal\" (RAYPATH LIB)"
     );
     assert_eq!(
         err(b, &[]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": \
+        "test.rad:1:1: brightfunc \"sky\": \
          cannot find function file \"rayinit.cal\" (RAYPATH LIB)"
     );
     assert_eq!(
         err(b, &[RAYINIT, ("sky.cal", "v = 1 +;\n")]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": sky.cal:1:8: syntax error"
+        "test.rad:1:1: brightfunc \"sky\": sky.cal:1:8: syntax error"
             .replace("syntax error", &syntax_message("v = 1 +;")),
     );
     assert_eq!(
         err(b, &[RAYINIT, ("sky.cal", "v = w + 1;\n")]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": \
+        "test.rad:1:1: brightfunc \"sky\": \
          sky.cal:1:5: undefined variable \"w\""
     );
     assert_eq!(
         err(b, &[RAYINIT, ("sky.cal", "v = sq(1, 2);\n")]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": \
+        "test.rad:1:1: brightfunc \"sky\": \
          sky.cal:1:5: \"sq\" takes 1 argument, called with 2"
     );
     assert_eq!(
         err("void brightfunc sky 4 1 . -t 1\n0\n0\n", &[RAYINIT]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": bad transform \"-t 1\""
+        "test.rad:1:1: brightfunc \"sky\": bad transform \"-t 1\""
     );
     assert_eq!(
         err("void mixfunc m 4 a void c .\n0\n0\n", &[RAYINIT]),
-        "test.rad:1:1: bad arguments for mixfunc \"m\": undefined modifier \"a\""
+        "test.rad:1:1: mixfunc \"m\": undefined modifier \"a\""
     );
     assert_eq!(
         err("void brightfunc sky 2 nope .\n0\n0\n", &[RAYINIT]),
-        "test.rad:1:1: bad arguments for brightfunc \"sky\": \
+        "test.rad:1:1: brightfunc \"sky\": \
          string argument 1:1:1: undefined variable \"nope\""
     );
 }

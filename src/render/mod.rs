@@ -51,23 +51,26 @@ pub struct Renderer {
     pub shadow_cache: bool,
     /// The surfaces the shadow cache may remember.
     blockers: obstruct::Blockers,
+    /// Where the scene's function, data, picture and font files are
+    /// found (RAYPATH; on a worker, its unpacked bundle).
+    pub raypath: RayPath,
 }
 
 impl Renderer {
-    /// Builds the geometry, material table and light sources of a scene.
+    /// Builds the geometry, material table and light sources of a scene,
+    /// finding library files in the working directory alone.
     pub fn new(scene: SceneDescription, opts: RenderOptions) -> Result<Self, SceneError> {
-        Renderer::new_with(scene, opts, &RayPath::from_env())
+        Renderer::with_raypath(scene, opts, RayPath::default())
     }
 
-    /// [`Renderer::new`] with function, data and picture files found on
-    /// `raypath`.
-    pub fn new_with(
+    /// [`Renderer::new`] finding the files the scene names along `raypath`.
+    pub fn with_raypath(
         scene: SceneDescription,
         opts: RenderOptions,
-        raypath: &RayPath,
+        raypath: RayPath,
     ) -> Result<Self, SceneError> {
         let geometry = Geometry::build(&scene)?;
-        let materials = MaterialTable::build_with(&scene, raypath)?;
+        let materials = MaterialTable::build_with(&scene, &raypath)?;
         let surface_mods: Vec<_> = geometry
             .surfaces
             .iter()
@@ -105,6 +108,7 @@ impl Renderer {
             ambient: None,
             shadow_cache: true,
             blockers,
+            raypath,
         })
     }
 

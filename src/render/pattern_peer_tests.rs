@@ -126,7 +126,7 @@ fn patterns_textures_and_mixtures_match_rtrace() {
     assert_eq!(want.len(), rays.len());
     let loaded = parse_str(SCENE, "scene.rad", &LoadOptions::default()).unwrap();
     let rp = RayPath::parse(&raypath);
-    let r = Renderer::new_with(loaded.scene, RenderOptions::default(), &rp).unwrap();
+    let r = Renderer::with_raypath(loaded.scene, RenderOptions::default(), rp).unwrap();
     let (mut bad, mut lit) = (Vec::new(), 0);
     for (i, (ray, w)) in rays.iter().zip(&want).enumerate() {
         let c = r.trace_primary(ray, f64::INFINITY, RandomKey::pixel(0, i as u32, 0, 0));
