@@ -7,6 +7,7 @@
 
 use super::Material;
 use crate::color::Color;
+use crate::pattern::FuncLoader;
 use crate::scene::{PrimIndex, PrimType, Primitive, SceneDescription, SceneError};
 use glam::DVec3;
 
@@ -41,7 +42,9 @@ fn rgb(r: &[f64]) -> Color {
 pub(super) fn parse(
     scene: &SceneDescription,
     index: PrimIndex,
+    loader: &mut FuncLoader,
 ) -> Result<Option<Material>, SceneError> {
+    let _ = &loader;
     use PrimType as T;
     let p = &scene.primitives[index];
     let r = &p.rargs;

@@ -114,7 +114,18 @@ impl Material {
         scene: &SceneDescription,
         index: PrimIndex,
     ) -> Result<Option<Material>, SceneError> {
-        args::parse(scene, index)
+        let rp = RayPath::default();
+        args::parse(scene, index, &mut FuncLoader::new(&rp))
+    }
+
+    /// [`Material::from_primitive`], functions and files of the material
+    /// (the *func and anisotropic types) set up by `loader`.
+    pub fn from_primitive_with(
+        scene: &SceneDescription,
+        index: PrimIndex,
+        loader: &mut FuncLoader,
+    ) -> Result<Option<Material>, SceneError> {
+        args::parse(scene, index, loader)
     }
 
     /// True for light, illum, glow and spotlight (Radiance's `islight`).
@@ -160,11 +171,11 @@ impl MaterialTable {
 
     /// [`MaterialTable::build`] with files found on `raypath`.
     pub fn build_with(scene: &SceneDescription, raypath: &RayPath) -> Result<Self, SceneError> {
+        let mut loader = FuncLoader::new(raypath);
         let mats = (0..scene.primitives.len())
-            .map(|i| Material::from_primitive(scene, i))
+            .map(|i| Material::from_primitive_with(scene, i, &mut loader))
             .collect::<Result<_, _>>()?;
         let mods = scene.primitives.iter().map(|p| p.modifier).collect();
-        let mut loader = FuncLoader::new(raypath);
         let patterns = PatternTable::build_with(scene, &mut loader)?;
         Ok(MaterialTable {
             mats,
