@@ -7,7 +7,8 @@
 //! its shared cache (ambient.c, ambcomp.c, ambio.c), `view` the view types
 //! (image.c), `image`
 //! the picture formats (color.c, header.c), `pict` rpict's pixel sampling
-//! (rpict.c), `bundle` the expanded scene and data files a server ships
+//! (rpict.c), `data` Radiance's data files and pictures as interpolated
+//! arrays (data.c), `bundle` the expanded scene and data files a server ships
 //! to its workers, `farm` the renderer as the actor system sees it (cost
 //! maps, job set-up, transport set-up), and `cli` the `render` command.
 
@@ -17,6 +18,7 @@ pub mod bundle;
 pub mod cal;
 pub mod cli;
 pub mod color;
+pub mod data;
 pub mod farm;
 pub mod image;
 pub mod material;
