@@ -288,3 +288,11 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn parse_never_panics_on_any_text(text in "\\PC{0,120}") {
+        let _ = DataArray::parse(&text, "any.dat");
+    }
+}

@@ -262,9 +262,9 @@ fn picture_values_agree_with_rtrace() {
         );
         for (v, p) in trace(&bin, dir.path(), &pattern, &xy) {
             let (x, y) = (p[0] * scale, p[1] * scale);
-            for c in 0..3 {
+            for (c, &got) in v.iter().enumerate() {
                 let what = format!("{} channel {c} at ({x}, {y})", path.display());
-                worst = worst.max(agree(v[c], pic.value(c, x, y), &what));
+                worst = worst.max(agree(got, pic.value(c, x, y), &what));
             }
         }
     }
