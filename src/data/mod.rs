@@ -25,7 +25,7 @@ mod pict;
 mod words;
 
 pub use self::array::{DataArray, Dim, MAXDDIM};
-pub use self::pict::{pict_from_image, read_pict, Picture};
+pub use self::pict::{parse_pict, pict_from_image, read_pict, Picture};
 
 use crate::scene::Span;
 use std::fmt;
@@ -95,7 +95,7 @@ pub enum DataError {
     /// A mistake in a data file's text, where it is.
     #[error("{at}: {kind}")]
     Format { at: Span, kind: DataErrorKind },
-    #[error("cannot read data file \"{file}\": {error}")]
+    #[error("cannot read \"{file}\": {error}")]
     Io { file: String, error: std::io::Error },
     /// A file `colorpict` or `mixpict` cannot use as a picture.
     #[error("\"{file}\" is not a picture Radiance can read as data: {reason}")]
@@ -110,8 +110,14 @@ impl DataArray {
             file: file.clone(),
             error,
         })?;
-        // Radiance reads bytes; comments may hold any of them.
-        DataArray::parse(&String::from_utf8_lossy(&bytes), &file)
+        DataArray::from_bytes(&bytes, &file)
+    }
+
+    /// Parses a data file's bytes (as a scene bundle carries them); `file`
+    /// names it in errors. Radiance reads bytes, and comments may hold any
+    /// of them: bytes that are not UTF-8 can only be wrong inside numbers.
+    pub fn from_bytes(bytes: &[u8], file: &str) -> Result<DataArray, DataError> {
+        DataArray::parse(&String::from_utf8_lossy(bytes), file)
     }
 }
 

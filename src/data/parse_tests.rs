@@ -224,8 +224,14 @@ fn read_names_the_file() {
             p.display()
         )
     );
-    let e = DataArray::read(&dir.path().join("none.dat")).unwrap_err();
-    assert!(e.to_string().starts_with("cannot read data file \""), "{e}");
+    let none = dir.path().join("none.dat");
+    assert_eq!(
+        DataArray::read(&none).unwrap_err().to_string(),
+        format!(
+            "cannot read \"{}\": No such file or directory (os error 2)",
+            none.display()
+        )
+    );
 }
 
 /// The test suite's data files (all of them data arrays) parse.

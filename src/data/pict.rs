@@ -50,21 +50,26 @@ impl Picture {
 /// data; a file that is not a Radiance RGBE picture is an error naming it.
 pub fn read_pict(path: &Path) -> Result<Picture, DataError> {
     let file = path.display().to_string();
-    let f = std::fs::File::open(path).map_err(|error| DataError::Io {
+    let bytes = std::fs::read(path).map_err(|error| DataError::Io {
         file: file.clone(),
         error,
     })?;
-    let (img, header) =
-        read_hdr(std::io::BufReader::new(f)).map_err(|e| DataError::NotPicture {
-            file: file.clone(),
-            reason: match e {
-                ImageError::Format(f) => {
-                    format!("its format is \"{f}\"; Radiance reads only {RGBE_FORMAT} as data")
-                }
-                e => e.to_string(),
-            },
-        })?;
-    pict_from_image(&img, &header, &file)
+    parse_pict(&bytes, &file)
+}
+
+/// A picture's bytes (as a scene bundle carries them) as data; `file`
+/// names it in errors.
+pub fn parse_pict(bytes: &[u8], file: &str) -> Result<Picture, DataError> {
+    let (img, header) = read_hdr(bytes).map_err(|e| DataError::NotPicture {
+        file: file.to_string(),
+        reason: match e {
+            ImageError::Format(f) => {
+                format!("its format is \"{f}\"; Radiance reads only {RGBE_FORMAT} as data")
+            }
+            e => e.to_string(),
+        },
+    })?;
+    pict_from_image(&img, &header, file)
 }
 
 /// C's `atof`: the longest number at the start of `s` (after white

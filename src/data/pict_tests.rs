@@ -126,8 +126,11 @@ fn what_is_not_a_picture() {
         named(&p, "4x1 pixels; data needs at least 2 each way")
     );
     let p = dir.path().join("none.hdr");
-    assert!(read_pict(&p)
-        .unwrap_err()
-        .to_string()
-        .starts_with(&format!("cannot read data file \"{}\": ", p.display())));
+    assert_eq!(
+        read_pict(&p).unwrap_err().to_string(),
+        format!(
+            "cannot read \"{}\": No such file or directory (os error 2)",
+            p.display()
+        )
+    );
 }
