@@ -19,7 +19,7 @@ const LAYERS: &[&[&str]] = &[
     &["render"],
     &["material", "source", "ambient", "pict"],
     &["pattern"],
-    &["object", "accel", "view", "image", "cal"],
+    &["object", "accel", "view", "image", "cal", "data", "text"],
     &["raytrace"],
     &["scene"],
     &["color", "random"],
