@@ -7,7 +7,7 @@
 //! its shared cache (ambient.c, ambcomp.c, ambio.c), `view` the view types
 //! (image.c), `image`
 //! the picture formats (color.c, header.c), `pict` rpict's pixel sampling
-//! (rpict.c), `bundle` the expanded scene and data files a server ships
+//! (rpict.c), `text` the text patterns and their fonts (text.c, font.c), `bundle` the expanded scene and data files a server ships
 //! to its workers, `farm` the renderer as the actor system sees it (cost
 //! maps, job set-up, transport set-up), and `cli` the `render` command.
 
@@ -29,4 +29,5 @@ pub mod scene;
 pub mod source;
 #[cfg(test)]
 pub(crate) mod testkit;
+pub mod text;
 pub mod view;

@@ -18,7 +18,7 @@ const LAYERS: &[&[&str]] = &[
     &["bundle"],
     &["render"],
     &["material", "source", "ambient", "pict"],
-    &["object", "accel", "view", "image", "cal"],
+    &["object", "accel", "view", "image", "cal", "text"],
     &["raytrace"],
     &["scene"],
     &["color", "random"],

@@ -55,10 +55,7 @@ impl RayPath {
         if let Some(direct) = direct_name(name) {
             return direct.is_file().then_some(direct);
         }
-        self.dirs
-            .iter()
-            .map(|d| d.join(name))
-            .find(|p| p.is_file())
+        self.dirs.iter().map(|d| d.join(name)).find(|p| p.is_file())
     }
 
     /// The path as Radiance would print it (`:`-separated).
@@ -108,6 +105,9 @@ mod tests {
         let empty = RayPath::new(Vec::new());
         assert_eq!(empty.find(abs.to_str().unwrap()), Some(abs.clone()));
         assert_eq!(empty.find("sky.cal"), None);
-        assert_eq!(rp.display(), format!("{}:{}", a.path().display(), b.path().display()));
+        assert_eq!(
+            rp.display(),
+            format!("{}:{}", a.path().display(), b.path().display())
+        );
     }
 }
