@@ -87,7 +87,11 @@ fn scene(c: &Case) -> String {
     } else {
         ""
     };
-    let glow = if c.pattern.contains("mixtext") { "" } else { "pat glow g\n0\n0\n4 1 1 1 0\n" };
+    let glow = if c.pattern.contains("mixtext") {
+        ""
+    } else {
+        "pat glow g\n0\n0\n4 1 1 1 0\n"
+    };
     let surf = if glow.is_empty() { "pat" } else { "g" };
     format!(
         "{surface_mod}{}{glow}{surf} polygon floor\n0\n0\n12 -50 -50 0 50 -50 0 50 50 0 -50 50 0\n",
@@ -137,7 +141,12 @@ fn text_grid(pat: &TextPattern, f: &Frame) -> Vec<DVec3> {
     }
     let lines = (b[3] - b[1]).ceil().max(1.0);
     let (nv, nu) = (10 * lines as usize, 2400 / (10 * lines as usize));
-    grid(f, [b[0] - 0.2, b[1] - 0.05, b[2] + 0.2, b[3] + 0.05], nu, nv)
+    grid(
+        f,
+        [b[0] - 0.2, b[1] - 0.05, b[2] + 0.2, b[3] + 0.05],
+        nu,
+        nv,
+    )
 }
 /// rtrace's red channel for rays straight down onto `pts`.
 fn rtrace(bin: &Path, dir: &Path, raypath: &str, pts: &[DVec3]) -> Vec<f64> {
@@ -157,12 +166,19 @@ fn rtrace(bin: &Path, dir: &Path, raypath: &str, pts: &[DVec3]) -> Vec<f64> {
         }
         drop(stdin);
         let out = child.wait_with_output().unwrap();
-        assert!(out.status.success(), "{prog}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{prog}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         out.stdout
     };
     let oct = run("oconv", &["s.rad"], None);
     std::fs::write(dir.join("s.oct"), oct).unwrap();
-    let rays: String = pts.iter().map(|p| format!("{:.17e} {:.17e} 1 0 0 -1\n", p.x, p.y)).collect();
+    let rays: String = pts
+        .iter()
+        .map(|p| format!("{:.17e} {:.17e} 1 0 0 -1\n", p.x, p.y))
+        .collect();
     let out = run("rtrace", &["-h", "-ov", "-ab", "0", "s.oct"], Some(rays));
     String::from_utf8(out)
         .unwrap()
@@ -178,7 +194,11 @@ fn radfarm_pattern(c: &Case, fonts: &Path) -> (TextPattern, Frame) {
     let mut next = || w.next().unwrap();
     let (_, ptype, name) = (next(), next(), next());
     let site = Site {
-        at: Span { file: Arc::from("s.rad"), line: 1, col: 1 },
+        at: Span {
+            file: Arc::from("s.rad"),
+            line: 1,
+            col: 1,
+        },
         ptype: PrimType::from_name(ptype).unwrap(),
         name: name.into(),
     };
@@ -230,13 +250,26 @@ fn inside_agrees_with_rtrace() {
             let theirs = *v > c.inside_above;
             fore += usize::from(theirs);
             if pat.inside(*p) != theirs {
-                assert!(near_edge(&pat, *p), "{}: at {p}, rtrace says inside = {theirs}", c.name);
+                assert!(
+                    near_edge(&pat, *p),
+                    "{}: at {p}, rtrace says inside = {theirs}",
+                    c.name
+                );
                 edge += 1;
             }
         }
         // A case whose text rtrace never (or always) draws tests nothing.
-        assert!(fore * 10 > pts.len() && fore * 10 < pts.len() * 9, "{}: {fore} of {} inside", c.name, pts.len());
-        report.push(format!("{}: {} points, {fore} inside, {edge} edge mismatches", c.name, pts.len()));
+        assert!(
+            fore * 10 > pts.len() && fore * 10 < pts.len() * 9,
+            "{}: {fore} of {} inside",
+            c.name,
+            pts.len()
+        );
+        report.push(format!(
+            "{}: {} points, {fore} inside, {edge} edge mismatches",
+            c.name,
+            pts.len()
+        ));
     }
     eprintln!("{}", report.join("\n"));
 }
