@@ -64,3 +64,38 @@ fn steps_add_up_to_the_width() {
         }
     }
 }
+
+#[test]
+fn lacking_characters_share_the_runs_adjustment() {
+    let f = font();
+    // Squeezed, `?` takes no room: B B cis apart. Stretched, the run's
+    // -64 is shared over three steps in C's integer division, which
+    // leaves `?`'s step negative.
+    let s = spacing::squeeze(b"B?B", &f, 100);
+    assert_eq!(steps(&s), (vec![36, 242, -14, 292], 556));
+    let s = spacing::proportional(b"B?B", &f, 100, 3);
+    assert_eq!(steps(&s), (vec![36, 221, -35, 270], 492));
+}
+
+#[test]
+fn empty_lines_keep_their_margins() {
+    let f = font();
+    assert_eq!(steps(&spacing::squeeze(b"", &f, 100)), (vec![100], 100));
+    assert_eq!(
+        steps(&spacing::proportional(b"", &f, 100, 3)),
+        (vec![100], 100)
+    );
+    // Only characters the font lacks: no glyph, the closing margin only.
+    assert_eq!(
+        steps(&spacing::squeeze(b"??", &f, 100)),
+        (vec![0, 0, 100], 100)
+    );
+}
+
+#[test]
+fn huge_spacings_wrap_like_c_shorts() {
+    // cis / 2 = 35000 does not fit a short: Radiance stores -30536 and
+    // goes on from there; so does radfarm, without overflowing.
+    let s = spacing::squeeze(b"B", &font(), 70000);
+    assert_eq!(steps(&s), (vec![4400, 4656], 9056));
+}
