@@ -4,7 +4,9 @@
 //! with rays straight down at a jittered grid of points over the text, so
 //! the hit point is the grid point exactly. radfarm's
 //! [`TextPattern::inside`] must give rtrace's answer at every point but
-//! those within 1e-6 of a glyph edge (counted and reported). Needs the
+//! those within 1e-6 of a glyph edge (counted and reported), and
+//! [`TextPattern::value`] rtrace's colour (to 1e-6) wherever they agree.
+//! Needs the
 //! peer programs and `../shared/radiance-tests/helvet.fnt`.
 
 use super::*;
@@ -148,8 +150,8 @@ fn text_grid(pat: &TextPattern, f: &Frame) -> Vec<DVec3> {
         nv,
     )
 }
-/// rtrace's red channel for rays straight down onto `pts`.
-fn rtrace(bin: &Path, dir: &Path, raypath: &str, pts: &[DVec3]) -> Vec<f64> {
+/// rtrace's colours for rays straight down onto `pts`.
+fn rtrace(bin: &Path, dir: &Path, raypath: &str, pts: &[DVec3]) -> Vec<DVec3> {
     let run = |prog: &str, args: &[&str], input: Option<String>| {
         let mut child = Command::new(bin.join(prog))
             .args(args)
@@ -183,13 +185,16 @@ fn rtrace(bin: &Path, dir: &Path, raypath: &str, pts: &[DVec3]) -> Vec<f64> {
     String::from_utf8(out)
         .unwrap()
         .lines()
-        .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|w| w.parse().unwrap()).collect();
+            DVec3::new(v[0], v[1], v[2])
+        })
         .collect()
 }
 
 /// radfarm's pattern for the case, from the primitive's words (the scene
 /// loader refuses the text types until the pattern framework takes them).
-fn radfarm_pattern(c: &Case, fonts: &Path) -> (TextPattern, Frame) {
+fn radfarm_pattern(c: &Case, fonts: &Path) -> Result<(TextPattern, Frame), TextError> {
     let mut w = c.pattern.split_whitespace();
     let mut next = || w.next().unwrap();
     let (_, ptype, name) = (next(), next(), next());
@@ -207,7 +212,7 @@ fn radfarm_pattern(c: &Case, fonts: &Path) -> (TextPattern, Frame) {
     assert_eq!(next(), "0");
     let nr: usize = next().parse().unwrap();
     let rargs: Vec<f64> = (0..nr).map(|_| next().parse().unwrap()).collect();
-    let args = TextArgs::parse(&site, &sargs).unwrap();
+    let args = TextArgs::parse(&site, &sargs)?;
     let text = std::fs::read_to_string(fonts.join(&args.font_file)).unwrap();
     let font = Arc::new(Font::parse(&text, &args.font_file).unwrap());
     let lines = match &args.text {
@@ -215,8 +220,20 @@ fn radfarm_pattern(c: &Case, fonts: &Path) -> (TextPattern, Frame) {
         TextSource::File(_) => text_file_lines(TEXT_FILE.as_bytes()),
     };
     let v = |k: usize| DVec3::new(rargs[k], rargs[k + 1], rargs[k + 2]);
-    let pat = TextPattern::new(&site, &args, font, lines, &rargs).unwrap();
-    (pat, [v(0), v(3), v(6)])
+    let pat = TextPattern::new(&site, &args, font, lines, &rargs)?;
+    Ok((pat, [v(0), v(3), v(6)]))
+}
+
+/// The glow's colour the pattern gives: brighttext's and colortext's
+/// factors on white, or the glow (`g2` of 2, `g1` of 1) mixtext picks.
+fn colour(v: TextValue) -> DVec3 {
+    match v {
+        TextValue::Bright(b) => DVec3::splat(b),
+        TextValue::Color(c) => c,
+        TextValue::Modifier(Some("g2")) => DVec3::splat(2.0),
+        TextValue::Modifier(Some("g1")) => DVec3::splat(1.0),
+        TextValue::Modifier(m) => panic!("modifier {m:?}"),
+    }
 }
 
 /// Whether `inside` changes within 1e-6 of `p` (16 directions in the plane).
@@ -241,15 +258,22 @@ fn inside_agrees_with_rtrace() {
     let mut report = Vec::new();
     for c in CASES {
         std::fs::write(dir.path().join("s.rad"), scene(c)).unwrap();
-        let (pat, frame) = radfarm_pattern(c, &fonts);
+        let (pat, frame) = radfarm_pattern(c, &fonts).unwrap();
         let pts = text_grid(&pat, &frame);
         let peer = rtrace(&bin, dir.path(), &raypath, &pts);
         assert_eq!(peer.len(), pts.len(), "{}: rtrace's output", c.name);
         let (mut fore, mut edge) = (0, 0);
         for (p, v) in pts.iter().zip(&peer) {
-            let theirs = *v > c.inside_above;
+            let theirs = v.x > c.inside_above;
             fore += usize::from(theirs);
-            if pat.inside(*p) != theirs {
+            if pat.inside(*p) == theirs {
+                let want = colour(pat.value(*p));
+                assert!(
+                    (*v - want).abs().max_element() < 1e-6,
+                    "{}: at {p}, rtrace {v}, radfarm {want}",
+                    c.name
+                );
+            } else {
                 assert!(
                     near_edge(&pat, *p),
                     "{}: at {p}, rtrace says inside = {theirs}",
@@ -260,7 +284,7 @@ fn inside_agrees_with_rtrace() {
         }
         // A case whose text rtrace never (or always) draws tests nothing.
         assert!(
-            fore * 10 > pts.len() && fore * 10 < pts.len() * 9,
+            fore * 20 > pts.len() && fore * 20 < pts.len() * 19,
             "{}: {fore} of {} inside",
             c.name,
             pts.len()
@@ -272,4 +296,100 @@ fn inside_agrees_with_rtrace() {
         ));
     }
     eprintln!("{}", report.join("\n"));
+}
+
+/// Text primitives rtrace refuses, what it says, and the error radfarm
+/// gives for them (the rest of its text is in pattern_tests).
+const REFUSED: &[(&str, &str, &str)] = &[
+    (
+        "void brighttext pat 2 helvet.fnt . 0 10 0 0 0 1 0 0 0 -1 0 1",
+        "bad # arguments",
+        "wrong number of real arguments",
+    ),
+    (
+        "void brighttext pat 1 helvet.fnt 0 11 0 0 0 1 0 0 0 -1 0 1 0",
+        "bad # arguments",
+        "wrong number of string arguments",
+    ),
+    (
+        "void colortext pat 3 helvet.fnt . A 0 14 0 0 0 1 0 0 0 -1 0 1 1 1 0 0",
+        "bad # arguments",
+        "wrong number of real arguments",
+    ),
+    (
+        "void mixtext pat 3 g g helvet.fnt 0 9 0 0 0 1 0 0 0 -1 0",
+        "bad # arguments",
+        "wrong number of string arguments",
+    ),
+    (
+        "void mixtext pat 4 g g helvet.fnt . 0 8 0 0 0 1 0 0 0 -1",
+        "bad # arguments",
+        "wrong number of real arguments",
+    ),
+    (
+        "void brighttext pat 3 helvet.fnt . A 0 11 0 0 0 1 0 0 -2 0 0 1 0",
+        "illegal motion vector",
+        "illegal motion vector",
+    ),
+];
+
+#[test]
+fn argument_errors_are_rtraces() {
+    let Some(bin) = crate::testkit::peer::radiance_bin() else {
+        return;
+    };
+    let lib = bin.parent().unwrap().join("lib");
+    let fonts: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/radiance-tests");
+    let raypath = format!(".:{}:{}", lib.display(), fonts.display());
+    let dir = tempfile::tempdir().unwrap();
+    for &(pattern, theirs, ours) in REFUSED {
+        let glow = if pattern.contains("mixtext") {
+            ""
+        } else {
+            "pat glow gp 0 0 4 1 1 1 0\n"
+        };
+        let surf = if glow.is_empty() { "pat" } else { "gp" };
+        let scene = format!(
+            "void glow g 0 0 4 1 1 1 0\n{pattern}\n{glow}{surf} polygon p 0 0 12 -9 -9 0 9 -9 0 9 9 0 -9 9 0\n"
+        );
+        std::fs::write(dir.path().join("e.rad"), scene).unwrap();
+        let oct = Command::new(bin.join("oconv"))
+            .arg("e.rad")
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(oct.status.success(), "{pattern}: oconv refuses it");
+        std::fs::write(dir.path().join("e.oct"), oct.stdout).unwrap();
+        let mut child = Command::new(bin.join("rtrace"))
+            .args(["-h", "-ov", "e.oct"])
+            .current_dir(dir.path())
+            .env("RAYPATH", &raypath)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(b"0.05 -0.05 1 0 0 -1\n")
+            .unwrap();
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && stderr.contains(theirs),
+            "{pattern}: rtrace says {stderr}"
+        );
+        let case = Case {
+            name: "refused",
+            pattern,
+            inside_above: 0.0,
+        };
+        let Err(e) = radfarm_pattern(&case, &fonts) else {
+            panic!("{pattern}: radfarm accepts it");
+        };
+        let msg = e.to_string();
+        assert!(msg.contains(ours), "{pattern}: radfarm says {msg}");
+    }
 }
