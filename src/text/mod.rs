@@ -2,7 +2,7 @@
 //! they draw with (font.c): `brighttext`, `colortext` and `mixtext`
 //! paint lines of text, in a `.fnt` font, onto any surface they modify.
 //!
-//! - [`Font::parse`] reads a `.fnt` file ([`font`]);
+//! - [`Font::parse`] reads a `.fnt` file (`font.rs`);
 //! - [`TextArgs::parse`] reads a text primitive's string arguments (font
 //!   file, text file or the words of one line, and mixtext's two
 //!   modifiers);

@@ -37,12 +37,16 @@ const FTINY: f64 = 1e-6;
 /// The primitive a text pattern comes from, for its errors.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Site {
+    /// Where the primitive starts.
     pub at: Span,
+    /// `brighttext`, `colortext` or `mixtext` (any other is refused).
     pub ptype: PrimType,
+    /// The primitive's identifier.
     pub name: String,
 }
 
 impl Site {
+    /// The site of a primitive read from a scene.
     pub fn of(p: &Primitive) -> Site {
         Site {
             at: p.span.clone(),
@@ -158,7 +162,9 @@ pub enum TextKind {
 /// The value of a text primitive at a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TextValue<'a> {
+    /// brighttext's factor for the pattern's colour (`scalecolor`).
     Bright(f64),
+    /// colortext's colour to multiply the pattern's by (`multcolor`).
     Color(Color),
     /// The modifier's name, `None` for `void`.
     Modifier(Option<&'a str>),
