@@ -5,12 +5,15 @@
 //! `object` holds the surfaces (o_face.c, o_cone.c), `accel` the BVH that
 //! stands in for Radiance's octree, `ambient` the indirect calculation and
 //! its shared cache (ambient.c, ambcomp.c, ambio.c), `view` the view types
-//! (image.c), `image`
-//! the picture formats (color.c, header.c), `pict` rpict's pixel sampling
-//! (rpict.c), `data` Radiance's data files and pictures as interpolated
-//! arrays (data.c), `bundle` the expanded scene and data files a server ships
-//! to its workers, `farm` the renderer as the actor system sees it (cost
-//! maps, job set-up, transport set-up), and `cli` the `render` command.
+//! (image.c), `image` the picture formats (color.c, header.c), `pict`
+//! rpict's pixel sampling (rpict.c), `cal` the function language
+//! (calcomp), `data` Radiance's data files and pictures as interpolated
+//! arrays (data.c), `text` the text patterns and their fonts (text.c,
+//! font.c), `pattern` the patterns, textures and mixtures that use them
+//! (p_func.c, t_func.c, mx_func.c ...), `bundle` the expanded scene and
+//! data files a server ships to its workers, `farm` the renderer as the
+//! actor system sees it (cost maps, job set-up, transport set-up), and
+//! `cli` the `render` command.
 
 pub mod accel;
 pub mod ambient;
@@ -32,4 +35,5 @@ pub mod scene;
 pub mod source;
 #[cfg(test)]
 pub(crate) mod testkit;
+pub mod text;
 pub mod view;
