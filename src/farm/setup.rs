@@ -140,11 +140,12 @@ mod tests {
         // with other files by the same names (the server's RAYPATH, sent
         // in the settings, names it; the worker must not look there).
         let server_lib = tempfile::tempdir().unwrap();
-        std::fs::write(server_lib.path().join("sky.cal"), "server sky").unwrap();
-        std::fs::write(server_lib.path().join("rayinit.cal"), "server init").unwrap();
+        let (sky, init) = ("skybright = 1; {server sky}", "{server init}");
+        std::fs::write(server_lib.path().join("sky.cal"), sky).unwrap();
+        std::fs::write(server_lib.path().join("rayinit.cal"), init).unwrap();
         let elsewhere = tempfile::tempdir().unwrap();
         for name in ["sky.cal", "rayinit.cal", "other.cal"] {
-            std::fs::write(elsewhere.path().join(name), "worker's own").unwrap();
+            std::fs::write(elsewhere.path().join(name), "skybright = 2;").unwrap();
         }
         let scene = crate::scene::SceneDescription {
             primitives: vec![skyfunc("sky.cal")],
@@ -162,8 +163,8 @@ mod tests {
         let farm = setup.renderer(cache.path()).unwrap();
         let rp = &farm.renderer.raypath;
         let read = |name: &str| std::fs::read_to_string(rp.find(name).unwrap()).unwrap();
-        assert_eq!(read("sky.cal"), "server sky");
-        assert_eq!(read("rayinit.cal"), "server init");
+        assert_eq!(read("sky.cal"), sky);
+        assert_eq!(read("rayinit.cal"), init);
         assert!(rp.find("sky.cal").unwrap().starts_with(cache.path()));
         assert_eq!(rp.find("other.cal"), None);
         let abs = elsewhere.path().join("other.cal");

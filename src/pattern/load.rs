@@ -8,6 +8,7 @@
 use super::func::{inverse, FuncMod};
 use super::{Pattern, PatternTable};
 use crate::cal::{CalError, Compiled, Def, Program};
+use crate::data::{parse_pict, DataArray, Picture};
 use crate::scene::raypath::FileKind;
 use crate::scene::xf::{parse_xf, Xf};
 use crate::scene::{
@@ -41,6 +42,17 @@ pub enum PatternError {
     BadTransform(String),
     #[error("undefined modifier \"{0}\"")]
     UndefinedModifier(String),
+    #[error("{0}")]
+    Data(#[from] crate::data::DataError),
+    #[error("{0}")]
+    Text(String),
+    #[error("{what} \"{file}\" has {found} dimensions, expected {want}")]
+    Dimensions {
+        what: &'static str,
+        file: String,
+        found: usize,
+        want: usize,
+    },
 }
 
 impl PatternError {
@@ -76,6 +88,8 @@ pub struct FuncLoader<'a> {
     raypath: &'a RayPath,
     files: FxHashMap<String, Arc<Vec<Def>>>,
     compiled: FxHashMap<(String, Vec<String>), Arc<Compiled>>,
+    data: FxHashMap<String, Arc<DataArray>>,
+    picts: FxHashMap<String, Arc<Picture>>,
     table: u64,
     slots: usize,
 }
@@ -89,9 +103,54 @@ impl<'a> FuncLoader<'a> {
             raypath,
             files: FxHashMap::default(),
             compiled: FxHashMap::default(),
+            data: FxHashMap::default(),
+            picts: FxHashMap::default(),
             table: NEXT_TABLE.fetch_add(1, Ordering::Relaxed),
             slots: 0,
         }
+    }
+
+    /// Where file `name` of kind `what` is on RAYPATH.
+    pub fn find(&self, name: &str, what: FileKind) -> Result<PathBuf, PatternError> {
+        self.raypath
+            .find(name)
+            .ok_or_else(|| PatternError::NotFound {
+                what,
+                name: name.into(),
+                searched: self.raypath.searched(),
+            })
+    }
+
+    /// The bytes of file `name` of kind `what`.
+    pub fn read(&self, name: &str, what: FileKind) -> Result<Vec<u8>, PatternError> {
+        let path = self.find(name, what)?;
+        std::fs::read(&path).map_err(|e| PatternError::Unreadable {
+            file: path.clone(),
+            reason: e.to_string(),
+        })
+    }
+
+    /// Data file `name` (Radiance's `getdata`), read once per scene.
+    pub fn data(&mut self, name: &str) -> Result<Arc<DataArray>, PatternError> {
+        if let Some(d) = self.data.get(name) {
+            return Ok(d.clone());
+        }
+        let bytes = self.read(name, FileKind::Data)?;
+        let d = Arc::new(DataArray::from_bytes(&bytes, name)?);
+        self.data.insert(name.into(), d.clone());
+        Ok(d)
+    }
+
+    /// Picture `name` as three data arrays (Radiance's `getpict`), read
+    /// once per scene.
+    pub fn picture(&mut self, name: &str) -> Result<Arc<Picture>, PatternError> {
+        if let Some(d) = self.picts.get(name) {
+            return Ok(d.clone());
+        }
+        let bytes = self.read(name, FileKind::Picture)?;
+        let d = Arc::new(parse_pict(&bytes, name)?);
+        self.picts.insert(name.into(), d.clone());
+        Ok(d)
     }
 
     /// The definitions of function file `name` (found on RAYPATH).
@@ -99,14 +158,7 @@ impl<'a> FuncLoader<'a> {
         if let Some(d) = self.files.get(name) {
             return Ok(d.clone());
         }
-        let path = self
-            .raypath
-            .find(name)
-            .ok_or_else(|| PatternError::NotFound {
-                what: FileKind::Function,
-                name: name.into(),
-                searched: self.raypath.searched(),
-            })?;
+        let path = self.find(name, FileKind::Function)?;
         let text = std::fs::read_to_string(&path).map_err(|e| PatternError::Unreadable {
             file: path.clone(),
             reason: e.to_string(),
