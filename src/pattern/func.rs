@@ -191,6 +191,26 @@ impl FuncMod {
         )
     }
 
+    /// The first `out.len()` root expressions into `out`; false if one
+    /// failed.
+    pub fn eval_into(&self, out: &mut [f64], ctx: &ShadeContext, extra: Option<&Extra>) -> bool {
+        let host = FuncHost {
+            ctx,
+            f: self,
+            extra,
+        };
+        self.run(
+            |st| {
+                for (i, v) in out.iter_mut().enumerate() {
+                    *v = self.code.eval(i, st, &host);
+                }
+                out.iter().all(|x| x.is_finite())
+            },
+            |ok| *ok,
+        )
+        .is_some()
+    }
+
     /// Called function `k` of [`FuncMod::calls`] at `args`, at the hit of
     /// `ctx` (the data types' `func`, the BRDF materials' functions).
     pub fn call(

@@ -325,7 +325,7 @@ impl PatternTable {
                     let f = l.func(p, 3, 0x4)?;
                     Ok(Some(Pattern::MixFunc { fore, back, f }))
                 })(),
-                _ => Ok(None),
+                _ => super::data::load_stored(l, p, &lookup),
             };
             pats.push(made.map_err(|e| e.at(p))?);
             if p.ptype.is_modifier() {

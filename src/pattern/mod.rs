@@ -11,6 +11,7 @@
 //! thread's state (states.rs) and the ray variables of func.rs; material
 //! shading walks the modifier chain (material/chain.rs).
 
+mod data;
 mod func;
 mod load;
 mod states;
@@ -21,9 +22,12 @@ pub use func::{Extra, FuncHost, FuncMod};
 pub use load::{FuncLoader, PatternError, RAYINIT};
 
 use crate::color::Color;
+use crate::data::{DataArray, Picture};
 use crate::raytrace::ShadeContext;
 use crate::scene::PrimIndex;
+use crate::text::TextPattern;
 use glam::DVec3;
+use std::sync::Arc;
 
 /// A pattern, texture or mixture, with what it needs to be evaluated.
 #[derive(Clone, Debug)]
@@ -40,6 +44,53 @@ pub enum Pattern {
         back: Option<PrimIndex>,
         f: FuncMod,
     },
+    /// `brightdata`: a data file at the expressions' coordinates, through
+    /// a function, scales the colour.
+    BrightData { f: FuncMod, data: Arc<DataArray> },
+    /// `colordata`: three data files, through three functions.
+    ColorData {
+        f: FuncMod,
+        data: [Arc<DataArray>; 3],
+    },
+    /// `colorpict`: a picture's pixel, through three functions.
+    ColorPict { f: FuncMod, pict: Arc<Picture> },
+    /// `texdata`: three data files perturb the normal.
+    TexData {
+        f: FuncMod,
+        data: [Arc<DataArray>; 3],
+    },
+    /// `mixdata`: a data file's value mixes two modifiers.
+    MixData {
+        fore: Option<PrimIndex>,
+        back: Option<PrimIndex>,
+        f: FuncMod,
+        data: Arc<DataArray>,
+    },
+    /// `mixpict`: a function of a picture's pixel mixes two modifiers.
+    MixPict {
+        fore: Option<PrimIndex>,
+        back: Option<PrimIndex>,
+        f: FuncMod,
+        pict: Arc<Picture>,
+    },
+    /// `brighttext`, `colortext` and `mixtext` (whose modifiers are
+    /// `fore` inside the glyphs and `back` outside).
+    Text {
+        text: Arc<TextPattern>,
+        fore: Option<PrimIndex>,
+        back: Option<PrimIndex>,
+    },
+}
+
+impl Pattern {
+    /// True for the mixtures (which shade rather than modify).
+    pub fn is_mixture(&self) -> bool {
+        match self {
+            Pattern::MixFunc { .. } | Pattern::MixData { .. } | Pattern::MixPict { .. } => true,
+            Pattern::Text { text, .. } => matches!(text.kind, crate::text::TextKind::Mix { .. }),
+            _ => false,
+        }
+    }
 }
 
 /// What applying a modifier asks of the shading that walks the chain.
@@ -108,6 +159,7 @@ impl PatternTable {
                     coef,
                 };
             }
+            _ => return data::apply_stored(p, ctx, extra),
         }
         Applied::Next
     }

@@ -13,6 +13,8 @@ mod obstruct;
 mod obstruct_tests;
 #[cfg(test)]
 mod pattern_peer_tests;
+#[cfg(test)]
+mod stored_peer_tests;
 mod threads;
 mod trace;
 

@@ -101,11 +101,18 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Glass => OneOf(&[3, 4]),
         T::Antimatter => Exactly(0),
         T::Brightfunc | T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(0),
+        T::Brightdata | T::Colordata | T::Colorpict | T::Texdata => AtLeast(0),
+        T::Mixdata | T::Mixpict => AtLeast(0),
+        // The text patterns check their own (text/).
+        T::Brighttext | T::Colortext | T::Mixtext => AtLeast(0),
         _ => return None,
     };
     let strings = match ptype {
-        T::Brightfunc => AtLeast(2),
-        T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(4),
+        T::Brightfunc | T::Brighttext | T::Colortext => AtLeast(2),
+        T::Colorfunc | T::Texfunc | T::Mixfunc | T::Brightdata | T::Mixtext => AtLeast(4),
+        T::Mixdata => AtLeast(6),
+        T::Colorpict | T::Mixpict => AtLeast(7),
+        T::Colordata | T::Texdata => AtLeast(8),
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
         _ => Exactly(0),
@@ -113,6 +120,8 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
     // Radiance's patterns never look at integer arguments.
     let ints = match ptype {
         T::Brightfunc | T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(0),
+        T::Brightdata | T::Colordata | T::Colorpict | T::Texdata => AtLeast(0),
+        T::Mixdata | T::Mixpict | T::Brighttext | T::Colortext | T::Mixtext => AtLeast(0),
         _ => Exactly(0),
     };
     Some((strings, ints, reals))
