@@ -28,7 +28,7 @@ const D2: &str = "2\n-4 4 3\n-4 4 4\n1 2 3 4\n2 3 4 5\n3 4 5 6\n";
 const D1: &str = "1\n-3.14159 3.14159 5\n0 .5 1 .5 0\n";
 
 const SCENE: &str = "
-void light sunl 0 0 3 3 3 3
+void light sunl 0 0 3 3000 3000 3000
 sunl source sun 0 0 4 .3 .4 .8 3
 void brightdata bd 7 half d2.dat pat.cal su sv -rz 15
 0 0
@@ -143,7 +143,7 @@ fn data_picture_and_text_patterns_match_rtrace() {
     let r = Renderer::with_raypath(loaded.scene, RenderOptions::default(), rp).unwrap();
     let mut bad = Vec::new();
     let distinct: std::collections::BTreeSet<u64> =
-        want.iter().map(|w| (w[0] * 1e4) as u64).collect();
+        want.iter().map(|w| (w[0] * 1e6) as u64).collect();
     assert!(
         distinct.len() > 300,
         "only {} distinct values",
