@@ -34,8 +34,8 @@ fn unknown_and_unsupported_types() {
     );
     assert_eq!(err("red sphear"), "t.rad:2:5: unknown type \"sphear\"");
     assert_eq!(
-        err("\n  red texfunc wood 4 dx dy dz w.cal 0 0\n"),
-        "t.rad:3:3: unsupported type \"texfunc\" for \"wood\" \
+        err("\n  red prism1 wood 4 dx dy dz w.cal 0 0\n"),
+        "t.rad:3:3: unsupported type \"prism1\" for \"wood\" \
          (--skip-unsupported leaves such primitives out)"
     );
     assert_eq!(

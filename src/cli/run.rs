@@ -101,6 +101,16 @@ pub fn render(args: &RenderArgs, split: &SplitArgs) -> Result<(), RenderError> {
     if nonfinite > 0 {
         eprintln!("render: warning: {nonfinite} pixels were NaN or infinite and were written as 0");
     }
+    if counts.func_errors > 0 {
+        let first = crate::pattern::take_first_error()
+            .map(|m| format!(" (first: {m})"))
+            .unwrap_or_default();
+        eprintln!(
+            "render: warning: {} pattern evaluations failed (a domain or range error, NaN or \
+             infinity) and left their surface unpatterned{first}",
+            counts.func_errors
+        );
+    }
     for ((img, v), out) in images.iter().zip(views).zip(&outputs) {
         let header = vec![
             format!("VIEW= {v}"),

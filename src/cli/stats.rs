@@ -29,6 +29,9 @@ pub struct RenderStats {
     pub height: u32,
     /// Pixels whose value was NaN or infinite, written as 0 (DESIGN.md §2).
     pub nonfinite_pixels: u64,
+    /// Pattern, texture and mixture evaluations that failed (a domain or
+    /// range error, NaN or infinity) and left their hit unpatterned.
+    pub func_errors: u64,
     /// Frames rendered.
     pub frames: usize,
     /// Rays traced for the `static` strategy's cost estimate (not in `rays`).
@@ -85,6 +88,7 @@ impl RenderStats {
             width: size.0,
             height: size.1,
             nonfinite_pixels: nonfinite,
+            func_errors: c.func_errors,
             frames: 1,
             estimate_rays: 0,
             farm: None,

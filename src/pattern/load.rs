@@ -5,15 +5,19 @@
 //! modifier with the same file and expressions (an xform array of a
 //! textured object compiles once).
 
-use super::func::{inverse, FuncMod};
+use super::func::{inverse, FuncHost, FuncMod};
 use super::{Pattern, PatternTable};
+use crate::cal::State;
 use crate::cal::{CalError, Compiled, Def, Program};
+use crate::color::Color;
 use crate::data::{parse_pict, DataArray, Picture};
+use crate::raytrace::{RayState, ShadeContext};
 use crate::scene::raypath::FileKind;
 use crate::scene::xf::{parse_xf, Xf};
 use crate::scene::{
     PrimIndex, PrimType, Primitive, RayPath, SceneDescription, SceneError, SceneErrorKind,
 };
+use glam::DVec3;
 use rustc_hash::FxHashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -46,6 +50,8 @@ pub enum PatternError {
     Data(#[from] crate::data::DataError),
     #[error("{0}")]
     Text(String),
+    #[error("{0}")]
+    Run(String),
     #[error("{what} \"{file}\" has {found} dimensions, expected {want}")]
     Dimensions {
         what: &'static str,
@@ -271,7 +277,7 @@ impl<'a> FuncLoader<'a> {
         };
         let slot = self.slots;
         self.slots += 1;
-        Ok(FuncMod {
+        let f = FuncMod {
             code,
             table: self.table,
             slot,
@@ -279,7 +285,57 @@ impl<'a> FuncLoader<'a> {
             fxp,
             args: p.rargs.clone().into(),
             calls,
-        })
+        };
+        self.trial(&f, &p.sargs[ff])?;
+        Ok(f)
+    }
+
+    /// Evaluates every expression of `f` once for a ray at the origin, so
+    /// that what fails for every ray (recursion without end, a missing
+    /// real argument, a function used as a number) is an error now, not
+    /// a count after the render. Domain and range warnings are not errors.
+    fn trial(&self, f: &FuncMod, file: &str) -> Result<(), PatternError> {
+        let ctx = ShadeContext {
+            point: DVec3::ZERO,
+            normal: DVec3::Z,
+            dir: -DVec3::Z,
+            back: false,
+            surface: 0,
+            flat: true,
+            dist: 1.0,
+            state: RayState::primary(),
+            pcol: Color::ONE,
+            pert: DVec3::ZERO,
+        };
+        let host = FuncHost {
+            ctx: &ctx,
+            f,
+            extra: None,
+        };
+        let mut st = State::new(&f.code);
+        for i in 0..f.code.roots.len() {
+            f.code.eval(i, &mut st, &host);
+            if let Some(e) = st.error.take() {
+                return Err(PatternError::Run(self.locate(file, &e.message)));
+            }
+        }
+        Ok(())
+    }
+
+    /// `message` prefixed with where the function it names in quotes is
+    /// defined in `file` (or rayinit.cal), when it is.
+    fn locate(&self, file: &str, message: &str) -> String {
+        let name = message.rsplit('"').nth(1).unwrap_or("");
+        let def = [file, RAYINIT]
+            .iter()
+            .filter_map(|f| self.files.get(*f))
+            .flat_map(|d| d.iter())
+            .find(|d| d.name == name);
+        match def {
+            Some(d) => format!("{}:{}:{}: {message}", d.file, d.pos.line, d.pos.col),
+            None if file != "." => format!("{file}: {message}"),
+            None => message.to_string(),
+        }
     }
 }
 

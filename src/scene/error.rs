@@ -127,6 +127,17 @@ pub enum SceneErrorKind {
         /// `RAYPATH a:b`, or that a worker's bundle lacks it.
         searched: String,
     },
+    /// `--skip-unsupported` would leave out a modifier a light depends on.
+    #[error(
+        "{light_type} \"{light}\" depends on {ptype} \"{name}\", which radfarm does not \
+         render: --skip-unsupported never changes a light source"
+    )]
+    DroppedLightModifier {
+        ptype: PrimType,
+        name: String,
+        light_type: PrimType,
+        light: String,
+    },
     /// A pattern's or material's functions that cannot be set up: a
     /// `.cal` error (with its own `file:line:col`), a bad transform, too
     /// few string arguments.

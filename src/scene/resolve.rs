@@ -12,13 +12,17 @@ use super::{SceneError, SceneErrorKind as K};
 use std::collections::HashMap;
 
 /// What a modifier name currently stands for.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 enum Def {
     /// A primitive in the scene.
     Kept(PrimIndex),
-    /// A skipped primitive, standing for its own (resolved) modifier.
-    Skipped(Option<PrimIndex>),
+    /// A skipped primitive, standing for its own (resolved) modifier, and
+    /// the first skipped modifier of its chain (itself, or one before).
+    Skipped(Option<PrimIndex>, Dropped),
 }
+
+/// A modifier left out by `--skip-unsupported`: its type and name.
+type Dropped = (PrimType, String);
 
 /// Builds a [`SceneDescription`] from raw primitives in reading order.
 pub struct Resolver {
@@ -27,6 +31,8 @@ pub struct Resolver {
     defs: HashMap<String, Def>,
     /// Skipped types in first-seen order, with counts.
     skipped: Vec<(PrimType, usize)>,
+    /// Per kept primitive: the first skipped modifier its chain lost.
+    lost: Vec<Option<Dropped>>,
 }
 
 impl Resolver {
@@ -36,11 +42,12 @@ impl Resolver {
             scene: SceneDescription::default(),
             defs: HashMap::new(),
             skipped: Vec::new(),
+            lost: Vec::new(),
         }
     }
 
     fn lookup(&self, name: &str, p: &RawPrim) -> Result<Def, SceneError> {
-        self.defs.get(name).copied().ok_or_else(|| {
+        self.defs.get(name).cloned().ok_or_else(|| {
             SceneError::new(
                 p.span.clone(),
                 K::UndefinedModifier {
@@ -64,7 +71,7 @@ impl Resolver {
             )),
             m => Ok(match self.lookup(m, p)? {
                 Def::Kept(i) => Some(i),
-                Def::Skipped(m) => m,
+                Def::Skipped(m, _) => m,
             }),
         }
     }
@@ -75,6 +82,19 @@ impl Resolver {
             return self.add_alias(p);
         }
         let modifier = self.modifier_of(&p)?;
+        let lost = self.lost_by(&p.modifier);
+        let lights = is_light(p.ptype) || (p.ptype.is_surface() && self.lit_by(modifier));
+        if let (Some((ptype, name)), true) = (&lost, lights) {
+            return Err(SceneError::new(
+                p.span,
+                K::DroppedLightModifier {
+                    ptype: *ptype,
+                    name: name.clone(),
+                    light_type: p.ptype,
+                    light: p.name,
+                },
+            ));
+        }
         if !p.ptype.is_supported() {
             if !self.skip_unsupported {
                 return Err(SceneError::new(
@@ -87,21 +107,44 @@ impl Resolver {
             }
             self.count_skipped(p.ptype);
             if p.ptype.is_modifier() {
-                self.defs.insert(p.name, Def::Skipped(modifier));
+                let first = lost.unwrap_or_else(|| (p.ptype, p.name.clone()));
+                self.defs.insert(p.name, Def::Skipped(modifier, first));
             }
             return Ok(());
         }
         let prim = Primitive::new(modifier, p.ptype, p.name, p.sargs, p.iargs, p.rargs, p.span)?;
-        self.push(prim);
+        self.push(prim, lost);
         Ok(())
     }
 
-    fn push(&mut self, prim: Primitive) {
+    /// Whether the first material along the chain from `m` is a light.
+    fn lit_by(&self, mut m: Option<PrimIndex>) -> bool {
+        while let Some(i) = m {
+            let q = &self.scene.primitives[i];
+            if q.ptype.is_material() {
+                return is_light(q.ptype);
+            }
+            m = q.modifier;
+        }
+        false
+    }
+
+    /// The first skipped modifier along the chain that modifier name
+    /// `name` starts.
+    fn lost_by(&self, name: &str) -> Option<Dropped> {
+        match self.defs.get(name)? {
+            Def::Skipped(_, first) => Some(first.clone()),
+            Def::Kept(i) => self.lost.get(*i).cloned().flatten(),
+        }
+    }
+
+    fn push(&mut self, prim: Primitive, lost: Option<Dropped>) {
         let index = self.scene.primitives.len();
         if prim.ptype.is_modifier() {
             self.defs.insert(prim.name.clone(), Def::Kept(index));
         }
         self.scene.primitives.push(prim);
+        self.lost.push(lost);
     }
 
     fn count_skipped(&mut self, ptype: PrimType) {
@@ -118,17 +161,22 @@ impl Resolver {
         match self.lookup(old, &p)? {
             Def::Kept(i) => {
                 let orig = &self.scene.primitives[i];
+                let lost = if inherit {
+                    self.lost[i].clone()
+                } else {
+                    self.lost_by(&p.modifier)
+                };
                 let prim = Primitive {
                     modifier: if inherit { orig.modifier } else { given },
                     name: p.name,
                     span: p.span,
                     ..orig.clone()
                 };
-                self.push(prim);
+                self.push(prim, lost);
             }
-            Def::Skipped(m) => {
+            Def::Skipped(m, first) => {
                 let m = if inherit { m } else { given };
-                self.defs.insert(p.name, Def::Skipped(m));
+                self.defs.insert(p.name, Def::Skipped(m, first));
             }
         }
         Ok(())
@@ -146,4 +194,12 @@ impl Resolver {
             .collect();
         (self.scene, warnings)
     }
+}
+
+/// The light types, whose light a dropped modifier would change.
+fn is_light(t: PrimType) -> bool {
+    matches!(
+        t,
+        PrimType::Light | PrimType::Glow | PrimType::Illum | PrimType::Spotlight
+    )
 }

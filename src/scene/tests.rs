@@ -219,3 +219,35 @@ fn written_text_reads_back_the_same() {
         );
     }
 }
+
+#[test]
+fn skipping_never_changes_a_light_source() {
+    let skip = LoadOptions {
+        skip_unsupported: true,
+        ..LoadOptions::default()
+    };
+    let light = "void mist haze 0 0 0\nhaze light lamp 0 0 3 1 1 1\n";
+    let e = parse_str(light, "t.rad", &skip).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "t.rad:2:1: light \"lamp\" depends on mist \"haze\", which radfarm does not render: \
+         --skip-unsupported never changes a light source"
+    );
+    let surface = "void light lamp 0 0 3 1 1 1\nlamp prism1 bend 4 a b c d\n0\n0\n\
+                   void plastic grey 0 0 5 .5 .5 .5 0 0\n\
+                   bend sphere bulb 0 0 4 0 0 0 1\ngrey sphere ball 0 0 4 3 0 0 1\n";
+    let e = parse_str(surface, "t.rad", &skip).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "t.rad:6:1: sphere \"bulb\" depends on prism1 \"bend\", which radfarm does not \
+         render: --skip-unsupported never changes a light source"
+    );
+    let unlit = "void plastic grey 0 0 5 .5 .5 .5 0 0\ngrey prism1 bend 4 a b c d\n0\n0\n\
+                 bend sphere ball 0 0 4 3 0 0 1\n";
+    let l = parse_str(unlit, "t.rad", &skip).unwrap();
+    assert_eq!(names(&l.scene), ["grey", "ball"]);
+    assert_eq!(
+        l.warnings,
+        ["skipped 1 primitive of unsupported type \"prism1\""]
+    );
+}
