@@ -89,4 +89,32 @@ room_opts="-aa .1 -ad 1024 -as 256 -ar 64 -lw 1e-4"
       "$(figure room$ab.cmp mean_rel_error)" "$(figure room$ab.cmp rel_rmse)" \
       "$(figure room$ab-u.cmp mean_rel_error)" "$(figure room$ab-u.cmp rel_rmse)" "$tf" "$tr"
   done
+  cat > lum.ies <<'EOF'
+IESNA:LM-63-1995
+[TEST] radfarm luminaire check
+TILT=NONE
+1 1000 1 5 3 1 2 0.3 0.6 0.0
+1.0 1.0 100
+0 22.5 45 67.5 90
+0 45 90
+1000 900 700 400 100
+1000 850 650 350 80
+1000 800 600 300 60
+EOF
+  ies2rad -dm -t default -o lum lum.ies
+  printf '%s\n' "void plastic floormat 0 0 5 .5 .5 .5 0 0" \
+    "floormat polygon floor 0 0 12 -4 -4 0 4 -4 0 4 4 0 -4 4 0" \
+    "!xform -t 0 0 3 lum.rad" > lumroom.rad
+  oconv lumroom.rad > lumroom.oct
+  ill="-vtl -vp 0 0 2.9 -vd 0 0 -1 -vu 0 1 0 -vh 8 -vv 8 -x 256 -y 256 -i -ab 0"
+  s=$(now); rpict $ill lumroom.oct > lum-rpict.hdr; tr=$(since "$s")
+  new_second
+  rpict $ill -u+ lumroom.oct > lum-rpict2.hdr
+  s=$(now); "$render" lumroom.rad $ill -o lum-radfarm.hdr; tf=$(since "$s")
+  "$render" compare lum-radfarm.hdr lum-rpict.hdr > lum.cmp
+  "$render" compare lum-rpict2.hdr lum-rpict.hdr > lum-u.cmp
+  printf "%-22s  %s %s  %s %s  %s  %s   (mean illuminance bias: radfarm %s, rpict -u+ %s)\n" "ies2rad-floor-i" \
+    "$(figure lum.cmp mean_rel_error)" "$(figure lum.cmp rel_rmse)" \
+    "$(figure lum-u.cmp mean_rel_error)" "$(figure lum-u.cmp rel_rmse)" "$tf" "$tr" \
+    "$(figure lum.cmp bias)" "$(figure lum-u.cmp bias)"
 } | tee "$out"
