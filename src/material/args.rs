@@ -1,7 +1,8 @@
 //! Reading materials from primitives: their real arguments as colours and
 //! parameters, their string arguments as modifiers, and the checks on
 //! values (the argument handling at the top of Radiance's normal.c,
-//! m_mirror.c, glass.c, dielectric.c, m_clip.c and source.c's `m_light`).
+//! m_mirror.c, glass.c, dielectric.c, m_clip.c, source.c's `m_light`,
+//! aniso.c and ashikhmin.c).
 //! The counts were checked against the type's layout when the primitive
 //! was made (`scene::Primitive::new`, Radiance's readfargs.c).
 
@@ -44,7 +45,6 @@ pub(super) fn parse(
     index: PrimIndex,
     loader: &mut FuncLoader,
 ) -> Result<Option<Material>, SceneError> {
-    let _ = &loader;
     use PrimType as T;
     let p = &scene.primitives[index];
     let r = &p.rargs;
@@ -142,7 +142,44 @@ pub(super) fn parse(
                 shade_with,
             }
         }
+        T::Plastic2 | T::Metal2 | T::Trans2 => {
+            for (i, what) in [(4, "u"), (5, "v")] {
+                if r[i] <= super::FTINY {
+                    return Err(bad(p, format!("{what} roughness {} is too small", r[i])));
+                }
+            }
+            let a = Box::new(super::Aniso {
+                color: rgb(r),
+                spec: r[3],
+                u_rough: r[4],
+                v_rough: r[5],
+                trans: r.get(6).copied().unwrap_or(0.0),
+                tspec: r.get(7).copied().unwrap_or(0.0),
+                orient: orient(p, loader)?,
+            });
+            match p.ptype {
+                T::Plastic2 => Material::Plastic2(a),
+                T::Metal2 => Material::Metal2(a),
+                _ => Material::Trans2(a),
+            }
+        }
+        T::Ashik2 => Material::Ashik2(Box::new(super::Ashik {
+            color: rgb(r),
+            spec: rgb(&r[3..]),
+            u_power: r[6],
+            v_power: r[7],
+            orient: orient(p, loader)?,
+        })),
         _ => return Ok(None),
     };
     Ok(Some(m))
+}
+
+/// The orientation vector of an anisotropic type: string arguments
+/// `ux uy uz funcfile [transform]` (Radiance's `getfunc(m, 3, 0x7, 1)`).
+fn orient(p: &Primitive, loader: &mut FuncLoader) -> Result<super::Orient, SceneError> {
+    loader
+        .func(p, 3, 0x7)
+        .map(super::Orient)
+        .map_err(|e| e.at(p))
 }

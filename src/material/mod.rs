@@ -17,7 +17,13 @@
 //! `random(dim)` draws from the current ray's `RandomKey`, the key of a
 //! child being its parent's `child(n)` for the n-th child traced.
 
+mod aniso;
+#[cfg(test)]
+mod aniso_peer_tests;
+#[cfg(test)]
+mod aniso_tests;
 mod args;
+mod ashik;
 mod chain;
 mod glass;
 mod light;
@@ -30,6 +36,8 @@ mod shading_tests;
 #[cfg(test)]
 mod tests;
 
+pub use aniso::{Aniso, Orient};
+pub use ashik::Ashik;
 pub use chain::{shade_chain, shade_surface, source_pattern, textures};
 pub use light::{spot_out, spot_solid_angle};
 
@@ -103,6 +111,17 @@ pub enum Material {
         modifiers: Vec<PrimIndex>,
         shade_with: Option<PrimIndex>,
     },
+    /// `plastic2`: `4+ ux uy uz funcfile [transform] 0 6 red green blue
+    /// specularity u_roughness v_roughness`: Ward's anisotropic lobe.
+    Plastic2(Box<Aniso>),
+    /// `metal2`: as plastic2, the specular highlight takes the colour.
+    Metal2(Box<Aniso>),
+    /// `trans2`: as plastic2 with `8` reals, `... transmissivity
+    /// transmitted_specular` after the roughnesses.
+    Trans2(Box<Aniso>),
+    /// `ashik2`: `4+ ux uy uz funcfile [transform] 0 8 dred dgrn dblu
+    /// sred sgrn sblu u_power v_power`: Ashikhmin-Shirley.
+    Ashik2(Box<Ashik>),
 }
 
 impl Material {
@@ -320,9 +339,10 @@ pub fn shade<T: Tracer>(
             .has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)));
     if irrad && !mat.is_light() && !matches!(mat, Material::Antimatter { .. }) {
         return match mat {
-            Material::Trans { .. } | Material::Glass { .. } | Material::Dielectric { .. } => {
-                transfer(ctx, env, tracer)
-            }
+            Material::Trans { .. }
+            | Material::Trans2(_)
+            | Material::Glass { .. }
+            | Material::Dielectric { .. } => transfer(ctx, env, tracer),
             _ => normal::shade_normal(&normal::LAMBERTIAN, ctx, env, tracer),
         };
     }
@@ -334,6 +354,11 @@ pub fn shade<T: Tracer>(
         Material::Glass { .. } => glass::shade_glass(mat, ctx, env, tracer),
         Material::Dielectric { .. } => glass::shade_dielectric(mat, ctx, env, tracer),
         Material::Antimatter { .. } => mirror::shade_antimatter(mat, ctx, env, tracer),
+        Material::Plastic2(a) | Material::Trans2(a) => {
+            aniso::shade_aniso(a, false, ctx, env, tracer)
+        }
+        Material::Metal2(a) => aniso::shade_aniso(a, true, ctx, env, tracer),
+        Material::Ashik2(a) => ashik::shade_ashik(a, ctx, env, tracer),
         _ => light::shade_light(mat, ctx, env, tracer),
     }
 }
@@ -356,7 +381,9 @@ pub enum ShadowPass {
 /// branches of Radiance's material routines): opaque materials block;
 /// trans (zero roughness), glass and dielectric transmit; antimatter and
 /// back faces under `-bv-` let it through; an illum that is not the
-/// aimed-at source passes to its alternate material.
+/// aimed-at source passes to its alternate material. The anisotropic
+/// types block every shadow ray, trans2 and back faces included (aniso.c
+/// and ashikhmin.c answer shadow rays before anything else).
 pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> ShadowPass {
     match mat {
         Material::Trans { .. } => normal::shadow_trans(mat, ctx, env),

@@ -28,7 +28,7 @@ fn fresne(ci: f64) -> f64 {
 /// Least specularity for the Fresnel estimate (`FRESTHRESH`).
 const FRESTHRESH: f64 = 0.017999;
 /// Attempts per wanted specular sample (`MAXITER`).
-const MAXITER: u32 = 10;
+pub(super) const MAXITER: u32 = 10;
 
 /// Radiance's `NORMDAT`: the material evaluated at one hit.
 struct NormDat {
@@ -247,7 +247,7 @@ fn dirnorm(nd: &NormDat, ldir: DVec3, omega: f64) -> Color {
 }
 
 /// How many specular samples to take and the child's state and coefficient.
-fn targets(
+pub(super) fn targets(
     ctx: &ShadeContext,
     env: &ShadeEnv,
     coef: Color,

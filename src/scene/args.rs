@@ -97,6 +97,8 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Cone | T::Cup | T::Ring => Exactly(8),
         T::Cylinder | T::Tube | T::Trans | T::Spotlight => Exactly(7),
         T::Plastic | T::Metal | T::Dielectric => Exactly(5),
+        T::Plastic2 | T::Metal2 => Exactly(6),
+        T::Trans2 | T::Ashik2 => Exactly(8),
         T::Light | T::Mirror | T::Illum => Exactly(3),
         T::Glass => OneOf(&[3, 4]),
         T::Antimatter => Exactly(0),
@@ -106,6 +108,7 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
     let strings = match ptype {
         T::Brightfunc => AtLeast(2),
         T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(4),
+        T::Plastic2 | T::Metal2 | T::Trans2 | T::Ashik2 => AtLeast(4),
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
         _ => Exactly(0),

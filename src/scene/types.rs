@@ -101,9 +101,9 @@ prim_types! {
     Glass = "glass", Material, false, true;
     Trans = "trans", Material, false, true;
     Dielectric = "dielectric", Material, false, true;
-    Plastic2 = "plastic2", Material, true, false;
-    Metal2 = "metal2", Material, true, false;
-    Trans2 = "trans2", Material, true, false;
+    Plastic2 = "plastic2", Material, true, true;
+    Metal2 = "metal2", Material, true, true;
+    Trans2 = "trans2", Material, true, true;
     Interface = "interface", Material, false, false;
     Plasfunc = "plasfunc", Material, true, false;
     Metfunc = "metfunc", Material, true, false;
@@ -136,7 +136,7 @@ prim_types! {
     Mixpict = "mixpict", Mixture, true, false;
     Prism1 = "prism1", Material, true, false;
     Prism2 = "prism2", Material, true, false;
-    Ashik2 = "ashik2", Material, true, false;
+    Ashik2 = "ashik2", Material, true, true;
 }
 
 impl PrimType {
