@@ -242,3 +242,40 @@ fn bad_arguments_exact_text() {
         "test.rad:1:1: ashik2 \"m\": bad transform \"-t\""
     );
 }
+
+#[test]
+fn trans2_is_transparent_to_the_irradiance_hack() {
+    // -i: a view ray through trans2 reports the irradiance of the floor
+    // behind it, as at an open spot; plastic2 reports its own, none (the
+    // pane is tilted edge-on to the sun).
+    let (_d, rp) = lib();
+    let scene = |m: &str| {
+        format!(
+            "void light sunl 0 0 3 5 5 5\n\
+             sunl source sun 0 0 4 1 0 1 2\n\
+             void plastic grey 0 0 5 .5 .5 .5 0 0\n\
+             void {m} t 4 ux uy uz o.cal 0 {}\n\
+             grey polygon floor 0 0 12 -5 -5 0 5 -5 0 5 5 0 -5 5 0\n\
+             t polygon pane 0 0 12 -.5 -.5 .5 .5 -.5 1.5 .5 .5 1.5 -.5 .5 .5\n",
+            if m == "trans2" {
+                "8 .8 .8 .8 0 .1 .1 .5 .5"
+            } else {
+                "6 .8 .8 .8 0 .1 .1"
+            }
+        )
+    };
+    let opts = RenderOptions {
+        irradiance: true,
+        ..RenderOptions::default()
+    };
+    let down = |r: &Renderer, y: f64| {
+        let ray = Ray::new(DVec3::new(0.0, y, 2.0), -DVec3::Z);
+        r.trace_primary(&ray, f64::INFINITY, RandomKey::pixel(0, 0, 0, 0))
+    };
+    let r = renderer(&scene("trans2"), &rp, opts.clone()).unwrap();
+    let open = down(&r, 3.0);
+    assert!(open.x > 0.0);
+    assert!((down(&r, 0.0) - open).abs().max_element() < 1e-12 * open.x);
+    let r = renderer(&scene("plastic2"), &rp, opts).unwrap();
+    assert_eq!(down(&r, 0.0), Color::ZERO);
+}
