@@ -108,9 +108,9 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
     let strings = match ptype {
         T::Brightfunc => AtLeast(2),
         T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(4),
-        T::Plastic2 | T::Metal2 | T::Trans2 | T::Ashik2 => AtLeast(4),
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
+        T::Plastic2 | T::Metal2 | T::Trans2 | T::Ashik2 => AtLeast(4),
         _ => Exactly(0),
     };
     // Radiance's patterns never look at integer arguments.
