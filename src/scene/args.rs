@@ -97,6 +97,8 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Cone | T::Cup | T::Ring => Exactly(8),
         T::Cylinder | T::Tube | T::Trans | T::Spotlight => Exactly(7),
         T::Plastic | T::Metal | T::Dielectric => Exactly(5),
+        T::Plastic2 | T::Metal2 => Exactly(6),
+        T::Trans2 | T::Ashik2 => Exactly(8),
         T::Light | T::Mirror | T::Illum => Exactly(3),
         T::Glass => OneOf(&[3, 4]),
         T::Antimatter => Exactly(0),
@@ -115,6 +117,7 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Colordata | T::Texdata => AtLeast(8),
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
+        T::Plastic2 | T::Metal2 | T::Trans2 | T::Ashik2 => AtLeast(4),
         _ => Exactly(0),
     };
     // Radiance's patterns never look at integer arguments.
