@@ -100,6 +100,9 @@ pub struct FuncLoader<'a> {
     slots: usize,
 }
 
+/// Called functions: each one's slot and argument count.
+type Calls = Vec<(u32, usize)>;
+
 static NEXT_TABLE: AtomicU64 = AtomicU64::new(1);
 
 impl<'a> FuncLoader<'a> {
@@ -182,7 +185,7 @@ impl<'a> FuncLoader<'a> {
         file: &str,
         exprs: &[(String, String)],
         calls: &[(&str, Option<usize>)],
-    ) -> Result<(Arc<Compiled>, Vec<(u32, usize)>), PatternError> {
+    ) -> Result<(Arc<Compiled>, Calls), PatternError> {
         let mut prog = Program::new();
         prog.add_defs(self.file(RAYINIT)?.iter().cloned());
         if file != "." {

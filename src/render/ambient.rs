@@ -59,6 +59,7 @@ fn transparent(mat: Option<&Material>) -> bool {
         mat,
         None | Some(
             Material::Trans { .. }
+                | Material::Trans2(_)
                 | Material::Glass { .. }
                 | Material::Dielectric { .. }
                 | Material::Antimatter { .. }
