@@ -110,6 +110,32 @@ fn perlin(x: f64, y: f64, z: f64) -> f64 {
 /// The step of the noise's difference quotients and of the fractal's cell.
 const EPSILON: f64 = 0.0005;
 
+thread_local! {
+    /// The last point's noise (Radiance's noise3 keeps the same), so that
+    /// `noise3x`, `noise3y` and `noise3z` at one point cost four noise
+    /// evaluations between them, not twelve.
+    static LAST: std::cell::Cell<Option<([f64; 3], f64)>> = const { std::cell::Cell::new(None) };
+}
+
+/// Component `i` of [`noise3`] at `p` (0 to 2 the partials, 3 the noise),
+/// computing only what it needs.
+pub fn noise3_part(p: [f64; 3], i: usize) -> f64 {
+    let f = LAST.with(|c| match c.get() {
+        Some((q, f)) if q == p => f,
+        _ => {
+            let f = perlin(p[0], p[1], p[2]);
+            c.set(Some((p, f)));
+            f
+        }
+    });
+    if i == 3 {
+        return f;
+    }
+    let mut q = p;
+    q[i] -= EPSILON;
+    (f - perlin(q[0], q[1], q[2])) / EPSILON
+}
+
 /// `[noise3x, noise3y, noise3z, noise3]` at a point: the noise and its
 /// partial derivatives as backward difference quotients, as Radiance
 /// computes them.
