@@ -11,6 +11,7 @@
 #   --jobs N         views at once (default 1: timings on an unloaded machine)
 #   --res N          rad's RESOLUTION (default the rif's, 1024): a quicker,
 #                    noisier run; the cache keys include it
+#   --out DIR        where the table and the rpict cache go (bench/results)
 #   --render PATH    radfarm's render (default target/release/render, built
 #                    once with `cargo build --release` if absent; also
 #                    $RADFARM_RENDER)
@@ -32,7 +33,8 @@
 # Times are wall seconds of the renders alone (both overture and picture;
 # not oconv, mkillum or loading differences), under nice -n 10.
 # Output: bench/results/radiance-tests.tsv (rows of earlier runs kept for
-# views not rerun) and a markdown table with a summary on stdout.
+# views not rerun) and a markdown table with a summary, on stdout and in
+# bench/results/radiance-tests.md.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
@@ -55,6 +57,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=$2; shift 2 ;;
     --res) res=$2; shift 2 ;;
     --render) render=$2; shift 2 ;;
+    --out) results=$(mkdir -p "$2" && cd "$2" && pwd); cache=$results/radiance-tests-rpict; shift 2 ;;
     -h|--help) sed -n '2,/^set -e/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     -*) echo "radiance-tests: unknown option $1" >&2; exit 2 ;;
     *) rifs+=("${1%.rif}"); shift ;;
@@ -89,9 +92,9 @@ reduce() { pfilt -1 -r 1 -x 128 -y 128 -pa 1 "$1" > "$2"; }
 
 # stand_ins: the absent files' stand-ins in the scratch directory.
 stand_ins() {
-  [ -e sunset.hdr ] || cp "$suite/flower.hdr" sunset.hdr
-  [ -e blinds20c.xml ] || cp "$suite/sawtooth.xml" blinds20c.xml
-  [ -e vase.rtm ] || obj2mesh "$suite/cab.obj" vase.rtm 2> /dev/null
+  [ -e sunset.hdr ] || [ ! -e flower.hdr ] || cp "$suite/flower.hdr" sunset.hdr
+  [ -e blinds20c.xml ] || [ ! -e sawtooth.xml ] || cp "$suite/sawtooth.xml" blinds20c.xml
+  [ -e vase.rtm ] || [ ! -e cab.obj ] || obj2mesh "$suite/cab.obj" vase.rtm 2> /dev/null
 }
 
 # rpict_view KEY: rpict's steps as rad prints them, then rad's pfilt and
@@ -249,7 +252,12 @@ for r in "${rows[@]}"; do
 done
 [ ${#rows[@]} -gt 0 ] || { echo "radiance-tests: no view selected" >&2; exit 2; }
 $py merge "$results/radiance-tests.tsv" "${rows[@]}"
-echo "Radiance's render test suite, radfarm $commit ($render), rad RESOLUTION ${res:-of the rifs}," \
-  "run of ${#rows[@]} views in $(since "$s") s:"
-echo
-$py table "$results/radiance-tests.tsv"
+{
+  echo "Radiance's render test suite: radfarm $commit (${render#"$root"/}), rad RESOLUTION" \
+    "${res:-of the rifs}, $(date -u '+%Y-%m-%d %H:%M') UTC; this run: ${#rows[@]} views in" \
+    "$(since "$s") s, --jobs $jobs, --timeout $budget. Errors are radcompare's (relative" \
+    "differences, floor 0.007; pass: rms <= 0.1 and max <= 1.5). rpict's seconds are those" \
+    "of the run that made its cached picture; radfarm/rpict is their ratio (below 1: radfarm faster)."
+  echo
+  $py table "$results/radiance-tests.tsv"
+} | tee "$results/radiance-tests.md"

@@ -89,6 +89,11 @@ def supported(help_text):
 def radfarm_args(opts, ok, amb):
     """radfarm's arguments for rpict's `opts`: (args, dropped, blocked)."""
     args, dropped, blocked = [], [], []
+    # rpict takes the last of a repeated option; radfarm's clap refuses
+    # repeats except of view and ambient options, which it applies in order.
+    last = {o: k for k, (o, _) in enumerate(opts)}
+    opts = [(o, v) for k, (o, v) in enumerate(opts)
+            if k == last[o] or o.startswith("-v") or (o.startswith("-a") and o != "-af")]
     for opt, vals in opts:
         base = opt.rstrip("+-") if opt.rstrip("+-") in SWITCHES else opt
         if opt == "-af":
