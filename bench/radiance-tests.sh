@@ -189,7 +189,7 @@ run_view() {
   local key
   # The key holds what rpict's picture depends on, not radfarm's side.
   key=$( (grep -E '^(prep|rpict_prep|rpict|pfilt|unf|hdr)'$'\t' plan.tsv
-    echo "stand-ins: $missing"; rpict -version 2>&1) | sha256sum | cut -c1-16)
+    echo "stand-ins: $missing"; sha256sum < "$(command -v rpict)") | sha256sum | cut -c1-16)
   case $status in "" | blocked*) rpict_view "${name}_$view" "$key" ;; esac
   local c=$cache/${name}_$view
   if [ -f "$c/seconds.txt" ] && [ "$(cat "$c/key.txt")" = "$key" ]; then rs=$(cat "$c/seconds.txt"); fi
