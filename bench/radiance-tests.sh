@@ -90,6 +90,20 @@ field() { awk -F'\t' -v k="$1" '$1 == k { for (i = 2; i <= NF; i++) print $i }' 
 # reduce IN OUT: the suite's reduction to 128x128.
 reduce() { pfilt -1 -r 1 -x 128 -y 128 -pa 1 "$1" > "$2"; }
 
+# cmp REF PIC: radcompare's figures of PIC against REF ("mean rms max").
+# A --res run's rounding can leave PIC a row off REF (128x125 against
+# 128x124): PIC is then resampled to REF's size first (pfilt -pa 0).
+cmp() {
+  local size
+  size=$(getinfo -d < "$1" | tr -s ' ')
+  if [ "$size" != "$(getinfo -d < "$2" | tr -s ' ')" ]; then
+    # shellcheck disable=SC2086
+    pfilt -1 -r 1 -pa 0 $(echo "$size" | awk '{ print "-x", $4, "-y", $2 }') "$2" > "fit-${2##*/}"
+    set -- "$1" "fit-${2##*/}"
+  fi
+  $py compare "$1" "$2"
+}
+
 # stand_ins: the absent files' stand-ins in the scratch directory.
 stand_ins() {
   [ -e sunset.hdr ] || [ ! -e flower.hdr ] || cp "$suite/flower.hdr" sunset.hdr
@@ -97,7 +111,7 @@ stand_ins() {
   [ -e vase.rtm ] || [ ! -e cab.obj ] || obj2mesh "$suite/cab.obj" vase.rtm 2> /dev/null
 }
 
-# rpict_view KEY: rpict's steps as rad prints them, then rad's pfilt and
+# rpict_view ENTRY KEY: rpict's steps as rad prints them, then rad's pfilt and
 # the reduction, into the cache (rpict.hdr at 128, seconds, key); reused
 # while the key (rad's commands, the stand-ins) is the same.
 rpict_view() {
@@ -190,11 +204,13 @@ run_view() {
   # The key holds what rpict's picture depends on, not radfarm's side.
   key=$( (grep -E '^(prep|rpict_prep|rpict|pfilt|unf|hdr)'$'\t' plan.tsv
     echo "stand-ins: $missing"; sha256sum < "$(command -v rpict)") | sha256sum | cut -c1-16)
-  case $status in "" | blocked*) rpict_view "${name}_$view" "$key" ;; esac
-  local c=$cache/${name}_$view
+  # One cache entry per view and resolution: NAME_VIEW, or NAME_VIEW-resN.
+  local entry=${name}_$view${res:+-res$res}
+  case $status in "" | blocked*) rpict_view "$entry" "$key" ;; esac
+  local c=$cache/$entry
   if [ -f "$c/seconds.txt" ] && [ "$(cat "$c/key.txt")" = "$key" ]; then rs=$(cat "$c/seconds.txt"); fi
   if [ -f "$c/rpict.hdr" ] && [ "$against" = ref ] && [ "$rs" != - ]; then
-    read -r rm_ rr rx < <($py compare "$suite/ref/${name}_$view.hdr" "$c/rpict.hdr")
+    read -r rm_ rr rx < <(cmp "$suite/ref/${name}_$view.hdr" "$c/rpict.hdr")
   fi
 
   if [ -z "$status" ]; then
@@ -203,9 +219,9 @@ run_view() {
     case $r in
       ok*) os=${r#ok }
         if [ "$against" = ref ]; then
-          read -r om or ox < <($py compare "$suite/ref/${name}_$view.hdr" ours.hdr)
+          read -r om or ox < <(cmp "$suite/ref/${name}_$view.hdr" ours.hdr)
         elif [ -f "$c/rpict.hdr" ] && [ "$rs" != - ]; then
-          read -r om or ox < <($py compare "$c/rpict.hdr" ours.hdr)
+          read -r om or ox < <(cmp "$c/rpict.hdr" ours.hdr)
         fi
         if [ "$om" = - ]; then status="rendered (no rpict picture to compare)"
         else status=$($py verdict "$or" "$ox"); fi ;;
