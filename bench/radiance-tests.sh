@@ -232,11 +232,11 @@ run_view() {
   row_head > "$work/rows/${name}_$view.tsv"
   printf '%s\t' "$name" "$view" "$status" "$against" "$om" "$or" "$ox" "$rm_" "$rr" "$rx" "$os" "$rs" \
     "${blocked:--}" "${missing:--}" "${dropped:--}" >> "$work/rows/${name}_$view.tsv"
-  echo "$commit" >> "$work/rows/${name}_$view.tsv"
+  printf '%s\t%s\n' "$commit" "${res:-rif}" >> "$work/rows/${name}_$view.tsv"
 }
 
 row_head() {
-  printf '%s\n' "rif view status against ours_mean ours_rms ours_max rpict_mean rpict_rms rpict_max ours_s rpict_s blocked missing dropped commit" |
+  printf '%s\n' "rif view status against ours_mean ours_rms ours_max rpict_mean rpict_rms rpict_max ours_s rpict_s blocked missing dropped commit res" |
     tr ' ' '\t'
 }
 
@@ -257,7 +257,7 @@ for name in "${rifs[@]}"; do
       if [ ! -f "${rows[-1]}" ]; then
         row_head > "${rows[-1]}"
         printf '%s\t%s\terror: the script failed (%s)%s\t%s\n' "$name" "$view" \
-          "$work/${name}_$view.log" "$(printf '\t-%.0s' {1..12})" "$commit" >> "${rows[-1]}"
+          "$work/${name}_$view.log" "$(printf '\t-%.0s' {1..12})" "$commit	${res:-rif}" >> "${rows[-1]}"
       fi
     } &
   done
@@ -273,7 +273,8 @@ $py merge "$results/radiance-tests.tsv" "${rows[@]}"
     "${res:-of the rifs}, $(date -u '+%Y-%m-%d %H:%M') UTC; this run: ${#rows[@]} views in" \
     "$(since "$s") s, --jobs $jobs, --timeout $budget. Errors are radcompare's (relative" \
     "differences, floor 0.007; pass: rms <= 0.1 and max <= 1.5). rpict's seconds are those" \
-    "of the run that made its cached picture; radfarm/rpict is their ratio (below 1: radfarm faster)."
+    "of the run that made its cached picture; radfarm/rpict is their ratio (below 1: radfarm faster);" \
+    "res: rad's RESOLUTION of the row (rif: the rif's own, 1024)."
   echo
   $py table "$results/radiance-tests.tsv"
 } | tee "$results/radiance-tests.md"

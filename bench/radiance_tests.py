@@ -236,13 +236,15 @@ def compare(ref, test):
 
 
 COLUMNS = ("rif view status against ours_mean ours_rms ours_max rpict_mean rpict_rms "
-           "rpict_max ours_s rpict_s blocked missing dropped commit").split()
+           "rpict_max ours_s rpict_s blocked missing dropped commit res").split()
 
 
 def read_tsv(path):
+    """Rows as dicts; a column an older file lacks reads as "-"."""
     with open(path) as f:
         head = f.readline().rstrip("\n").split("\t")
-        return [dict(zip(head, ln.rstrip("\n").split("\t"))) for ln in f if ln.strip()]
+        rows = [dict(zip(head, ln.rstrip("\n").split("\t"))) for ln in f if ln.strip()]
+    return [{c: r.get(c, "-") for c in COLUMNS} for r in rows]
 
 
 def merge(tsv, *new_rows):
@@ -264,19 +266,19 @@ def figs(r, who):
 
 def table(tsv):
     rows = read_tsv(tsv)
-    print("| rif | view | status | against | radfarm vs it (mean/rms/max) "
+    print("| rif | view | res | status | against | radfarm vs it (mean/rms/max) "
           "| rpict vs ref (mean/rms/max) | radfarm s | rpict s | radfarm/rpict | notes |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         ratio = "-"
-        if r["ours_s"] != "-" and r["rpict_s"] not in ("-", "timeout"):
+        if re.fullmatch(r"[0-9.]+", r["ours_s"]) and re.fullmatch(r"[0-9.]+", r["rpict_s"]):
             ratio = f"{float(r['ours_s']) / float(r['rpict_s']):.2f}"
         notes = []
         if r["missing"] != "-":
             notes.append(f"missing input {r['missing']} (stand-in)")
         if r["dropped"] != "-":
             notes.append(f"not given to radfarm: {r['dropped']}")
-        print(f"| {r['rif']} | {r['view']} | {r['status']} | {r['against']} | {figs(r, 'ours')} "
+        print(f"| {r['rif']} | {r['view']} | {r.get('res', '-')} | {r['status']} | {r['against']} | {figs(r, 'ours')} "
               f"| {figs(r, 'rpict')} | {r['ours_s']} | {r['rpict_s']} | {ratio} "
               f"| {'; '.join(notes) or '-'} |")
     count = lambda p: sum(1 for r in rows if p(r["status"]))
