@@ -43,7 +43,7 @@ suite=${RADIANCE_TESTS:-$root/../shared/radiance-tests}
 results=$root/bench/results
 cache=$results/radiance-tests-rpict
 work=$root/target/bench/radiance-tests
-py="python3 $here/radiance_tests.py"
+py="python3 -B $here/radiance_tests.py"
 absent=(sunset.hdr vase.rtm blinds20c.xml)
 
 views="" skip_rpict=0 fresh_rpict=0 budget=3600 jobs=1 res="" render=${RADFARM_RENDER:-}
