@@ -117,8 +117,9 @@ thread_local! {
     static LAST: std::cell::Cell<Option<([f64; 3], f64)>> = const { std::cell::Cell::new(None) };
 }
 
-/// Component `i` of [`noise3`] at `p` (0 to 2 the partials, 3 the noise),
-/// computing only what it needs.
+/// Component `i` of `[noise3x, noise3y, noise3z, noise3]` at `p`: the
+/// noise (3) or one of its partial derivatives as a backward difference
+/// quotient (0 to 2), as Radiance computes them.
 pub fn noise3_part(p: [f64; 3], i: usize) -> f64 {
     let f = LAST.with(|c| match c.get() {
         Some((q, f)) if q == p => f,
@@ -134,20 +135,6 @@ pub fn noise3_part(p: [f64; 3], i: usize) -> f64 {
     let mut q = p;
     q[i] -= EPSILON;
     (f - perlin(q[0], q[1], q[2])) / EPSILON
-}
-
-/// `[noise3x, noise3y, noise3z, noise3]` at a point: the noise and its
-/// partial derivatives as backward difference quotients, as Radiance
-/// computes them.
-pub fn noise3(p: [f64; 3]) -> [f64; 4] {
-    let f = perlin(p[0], p[1], p[2]);
-    let d = |q: [f64; 3]| (f - perlin(q[0], q[1], q[2])) / EPSILON;
-    [
-        d([p[0] - EPSILON, p[1], p[2]]),
-        d([p[0], p[1] - EPSILON, p[2]]),
-        d([p[0], p[1], p[2] - EPSILON]),
-        f,
-    ]
 }
 
 /// `hermite(p0, p1, r0, r1, t)`: the cubic from p0 to p1 with tangents r0
