@@ -216,6 +216,10 @@ pub fn fnoise3(p: [f64; 3]) -> f64 {
 mod tests {
     use super::*;
 
+    fn noise3(p: [f64; 3]) -> [f64; 4] {
+        std::array::from_fn(|i| noise3_part(p, i))
+    }
+
     #[test]
     fn noise_is_zero_on_the_lattice_and_continuous_between() {
         for p in [[2.0, -3.0, 5.0], [0.0, 0.0, 0.0], [-1.0, 7.0, -200.0]] {
