@@ -122,10 +122,9 @@ fn raypath_files_travel_by_content_address_under_their_names() {
     let beside = lib.path().join("picture.cal");
     assert_eq!(worker.find(beside.to_str().unwrap()), None);
     assert_eq!(worker.find("wood.hdr"), None);
-    assert!(
-        load_unpacked(&main).is_err(),
-        "colorpict is not rendered yet"
-    );
+    // The worker reads the scene that names them.
+    let loaded = load_unpacked(&main).unwrap();
+    assert!(loaded.scene.primitives.iter().any(|p| p.name == "wood"), "{:?}", loaded.scene);
 }
 
 #[test]
