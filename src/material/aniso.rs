@@ -143,7 +143,8 @@ pub(super) fn setup(
         dir: ctx.dir,
         refl: rspec > FTINY,
         tran: false,
-        flat: ctx.flat,
+        // rtrace 6.0a treats a textured surface as curved for source size.
+        flat: ctx.flat && ctx.pert.length_squared() <= FTINY * FTINY,
         rblt: st >= rspec - FTINY,
         tblt: false,
     };

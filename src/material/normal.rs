@@ -108,7 +108,9 @@ fn setup(mat: &Material, ctx: &ShadeContext, st: f64, bv: bool) -> Option<NormDa
         pdot,
         dir: ctx.dir,
         pure,
-        flat: ctx.flat,
+        // rtrace 6.0a does not widen the lobe of a textured surface by the
+        // source size (normal.c's SP_FLAT): textures make it curved.
+        flat: ctx.flat && !hastexture,
         refl: false,
         tran: false,
         rblt: false,
