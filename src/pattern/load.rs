@@ -183,7 +183,7 @@ impl<'a> FuncLoader<'a> {
             prog.add_defs(self.file(file)?.iter().cloned());
         }
         let mut roots = exprs.to_vec();
-        let mut wrappers = Vec::new();
+        let (mut wrappers, mut texts) = (Vec::new(), Vec::new());
         for (k, (name, n)) in calls.iter().enumerate() {
             // A function of the scene's arguments: 3 arguments if its
             // definition takes 3 or more (Radiance's `fundefined`), else 1.
@@ -203,10 +203,12 @@ impl<'a> FuncLoader<'a> {
                 String::new(),
             ));
             wrappers.push((wrapper, n));
+            texts.push(text);
         }
+        // The wrappers' texts name the functions called: part of the key.
         let key = (
             file.to_string(),
-            roots.iter().map(|e| e.0.clone()).collect(),
+            roots.iter().map(|e| e.0.clone()).chain(texts).collect(),
         );
         let code = match self.compiled.get(&key) {
             Some(c) => c.clone(),
