@@ -44,7 +44,6 @@ pub(super) fn parse(
     index: PrimIndex,
     loader: &mut FuncLoader,
 ) -> Result<Option<Material>, SceneError> {
-    let _ = &loader;
     use PrimType as T;
     let p = &scene.primitives[index];
     let r = &p.rargs;
@@ -142,6 +141,10 @@ pub(super) fn parse(
                 shade_with,
             }
         }
+        T::Plasfunc | T::Metfunc | T::Transfunc | T::Plasdata | T::Metdata | T::Transdata => {
+            super::brdf_args::brdf_func(p, loader)?
+        }
+        T::BrtdFunc => super::brdf_args::brtd_func(p, loader)?,
         _ => return Ok(None),
     };
     Ok(Some(m))

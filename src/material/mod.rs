@@ -18,6 +18,11 @@
 //! child being its parent's `child(n)` for the n-th child traced.
 
 mod args;
+mod brdf;
+mod brdf_args;
+#[cfg(test)]
+mod brdf_peer_tests;
+mod brtdf;
 mod chain;
 mod glass;
 mod light;
@@ -30,6 +35,8 @@ mod shading_tests;
 #[cfg(test)]
 mod tests;
 
+pub use brdf::{BrdfFunc, BrdfFuncs, BrdfKind};
+pub use brtdf::BrtdFunc;
 pub use chain::{shade_chain, shade_surface, source_pattern, textures};
 pub use light::{spot_out, spot_solid_angle};
 
@@ -103,6 +110,13 @@ pub enum Material {
         modifiers: Vec<PrimIndex>,
         shade_with: Option<PrimIndex>,
     },
+    /// `plasfunc`, `metfunc`, `transfunc`, `plasdata`, `metdata`,
+    /// `transdata`: a function or data file gives the directional part
+    /// toward sources (m_brdf.c's `m_brdf2`).
+    BrdfFunc(Box<BrdfFunc>),
+    /// `BRTDfunc`: expressions for the mirror and transmitted rays,
+    /// functions toward sources (m_brdf.c's `m_brdf`).
+    BrtdFunc(Box<BrtdFunc>),
 }
 
 impl Material {
@@ -334,6 +348,8 @@ pub fn shade<T: Tracer>(
         Material::Glass { .. } => glass::shade_glass(mat, ctx, env, tracer),
         Material::Dielectric { .. } => glass::shade_dielectric(mat, ctx, env, tracer),
         Material::Antimatter { .. } => mirror::shade_antimatter(mat, ctx, env, tracer),
+        Material::BrdfFunc(m) => brdf::shade_brdf(m, ctx, env, tracer),
+        Material::BrtdFunc(m) => brtdf::shade_brtd(m, ctx, env, tracer),
         _ => light::shade_light(mat, ctx, env, tracer),
     }
 }
@@ -362,6 +378,7 @@ pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> Shadow
         Material::Trans { .. } => normal::shadow_trans(mat, ctx, env),
         Material::Glass { .. } => glass::shadow_glass(mat, ctx, env),
         Material::Dielectric { .. } => glass::shadow_dielectric(mat, ctx),
+        Material::BrtdFunc(m) => brtdf::shadow_brtd(m, ctx),
         Material::Antimatter { modifiers, .. } => ShadowPass::Through {
             factor: Color::ONE,
             dir: ctx.dir,

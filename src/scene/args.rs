@@ -101,6 +101,9 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Glass => OneOf(&[3, 4]),
         T::Antimatter => Exactly(0),
         T::Brightfunc | T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(0),
+        T::Plasfunc | T::Metfunc | T::Plasdata | T::Metdata => AtLeast(4),
+        T::Transfunc | T::Transdata => AtLeast(6),
+        T::BrtdFunc => AtLeast(9),
         _ => return None,
     };
     let strings = match ptype {
@@ -108,6 +111,9 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Colorfunc | T::Texfunc | T::Mixfunc => AtLeast(4),
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
+        T::Plasfunc | T::Metfunc | T::Transfunc => AtLeast(2),
+        T::Plasdata | T::Metdata | T::Transdata => AtLeast(4),
+        T::BrtdFunc => AtLeast(10),
         _ => Exactly(0),
     };
     // Radiance's patterns never look at integer arguments.
