@@ -94,6 +94,9 @@ pub struct FuncLoader<'a> {
     slots: usize,
 }
 
+/// Compiled code and the slots and argument counts of its called functions.
+type CompiledCalls = (Arc<Compiled>, Vec<(u32, usize)>);
+
 static NEXT_TABLE: AtomicU64 = AtomicU64::new(1);
 
 impl<'a> FuncLoader<'a> {
@@ -176,7 +179,7 @@ impl<'a> FuncLoader<'a> {
         file: &str,
         exprs: &[(String, String)],
         calls: &[(&str, Option<usize>)],
-    ) -> Result<(Arc<Compiled>, Vec<(u32, usize)>), PatternError> {
+    ) -> Result<CompiledCalls, PatternError> {
         let mut prog = Program::new();
         prog.add_defs(self.file(RAYINIT)?.iter().cloned());
         if file != "." {
