@@ -21,7 +21,11 @@ mod args;
 mod brdf;
 mod brdf_args;
 #[cfg(test)]
+mod brdf_args_tests;
+#[cfg(test)]
 mod brdf_peer_tests;
+#[cfg(test)]
+mod brdf_tests;
 mod brtdf;
 mod chain;
 mod glass;
