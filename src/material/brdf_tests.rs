@@ -233,3 +233,21 @@ fn brtdfunc_passes_shadows_by_its_transmission() {
         ShadowPass::Blocked
     );
 }
+
+#[test]
+fn materials_of_one_file_keep_their_own_functions() {
+    // The loader shares compiled code between modifiers of one file with
+    // the same expressions; the functions called are part of that.
+    let (_d, rp) = lib(&[("f.cal", CAL)]);
+    let text = "void plasfunc a 2 k f.cal\n0\n4 1 1 1 .5\n\
+                void plasfunc b 2 side f.cal\n0\n4 1 1 1 .5\n";
+    let (_, t) = table(text, &rp).unwrap();
+    let ctx = hit(false);
+    let lobe = |i| {
+        let nd = BrdfDat::new(brdf_of(&t, i), &ctx);
+        dirbrdf(&nd, DVec3::Z, 1.0).x - 0.5 / PI
+    };
+    assert!((lobe(0) - 0.25 * 0.5).abs() < 1e-12, "{}", lobe(0));
+    let side = (1.0 + 0.5f64.sqrt()) * 0.5;
+    assert!((lobe(1) - side).abs() < 1e-12, "{}", lobe(1));
+}
