@@ -154,20 +154,32 @@ fn function_materials_match_rtrace() {
     std::fs::write(dir.path().join("scene.rad"), SCENE).unwrap();
     let raypath = format!("{}:{}", dir.path().display(), lib.display());
     let rays = rays();
-    let opts = [
-        "-ab", "0", "-av", ".05", ".04", ".03", "-lr", "7", "-lw", "1e-3",
-    ];
-    let want = rtrace(&bin, dir.path(), &raypath, &opts, &rays);
-    assert_eq!(want.len(), rays.len());
-    let loaded = parse_str(SCENE, "scene.rad", &LoadOptions::default()).unwrap();
-    let ropts = RenderOptions {
-        av: DVec3::new(0.05, 0.04, 0.03),
-        ..RenderOptions::default()
-    };
-    let r = Renderer::with_raypath(loaded.scene, ropts, RayPath::parse(&raypath)).unwrap();
+    // With back faces visible, and not (m_brdf2's are then transparent,
+    // BRTDfunc's still shaded).
+    for bv in [true, false] {
+        let mut opts = vec![
+            "-ab", "0", "-av", ".05", ".04", ".03", "-lr", "7", "-lw", "1e-3",
+        ];
+        opts.push(if bv { "-bv+" } else { "-bv-" });
+        let want = rtrace(&bin, dir.path(), &raypath, &opts, &rays);
+        assert_eq!(want.len(), rays.len());
+        let loaded = parse_str(SCENE, "scene.rad", &LoadOptions::default()).unwrap();
+        let ropts = RenderOptions {
+            av: DVec3::new(0.05, 0.04, 0.03),
+            bv,
+            ..RenderOptions::default()
+        };
+        let r = Renderer::with_raypath(loaded.scene, ropts, RayPath::parse(&raypath)).unwrap();
+        compare(&r, &rays, &want, bv);
+    }
+}
+
+/// Asserts radfarm's colours agree with rtrace's `want` to 1e-4, that
+/// every surface is seen by 15 rays or more and most see the sun's light.
+fn compare(r: &Renderer, rays: &[Ray], want: &[([f64; 3], String)], bv: bool) {
     let (mut bad, mut lit) = (Vec::new(), 0);
     let mut hits = std::collections::BTreeMap::<&str, usize>::new();
-    for (i, (ray, (w, name))) in rays.iter().zip(&want).enumerate() {
+    for (i, (ray, (w, name))) in rays.iter().zip(want).enumerate() {
         *hits.entry(name.as_str()).or_default() += 1;
         let c = r.trace_primary(ray, f64::INFINITY, RandomKey::pixel(0, i as u32, 0, 0));
         let got = [c.x, c.y, c.z];
@@ -179,12 +191,12 @@ fn function_materials_match_rtrace() {
     }
     assert!(
         bad.is_empty(),
-        "{} of {} rays differ:\n{}",
+        "-bv {bv}: {} of {} rays differ:\n{}",
         bad.len(),
         rays.len(),
         bad[..bad.len().min(12)].join("\n")
     );
-    // Every surface is seen by 15 rays or more (the names are rtrace's).
+    // (rtrace names the surface hit first, whether shaded or not.)
     let names = "floor pane_t pane_b pane_bb pane_d pane_0 ball_m wall_m ball_d tile_m";
     for name in names.split(' ') {
         let n = hits.get(name).copied().unwrap_or(0);
