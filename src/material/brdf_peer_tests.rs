@@ -155,28 +155,30 @@ fn function_materials_match_rtrace() {
     let raypath = format!("{}:{}", dir.path().display(), lib.display());
     let rays = rays();
     // With back faces visible, and not (m_brdf2's are then transparent,
-    // BRTDfunc's still shaded).
-    for bv in [true, false] {
+    // BRTDfunc's still shaded); and irradiance (-i: all are Lambertian).
+    for (bv, irradiance) in [(true, false), (false, false), (true, true)] {
         let mut opts = vec![
             "-ab", "0", "-av", ".05", ".04", ".03", "-lr", "7", "-lw", "1e-3",
         ];
         opts.push(if bv { "-bv+" } else { "-bv-" });
+        opts.push(if irradiance { "-i+" } else { "-i-" });
         let want = rtrace(&bin, dir.path(), &raypath, &opts, &rays);
         assert_eq!(want.len(), rays.len());
         let loaded = parse_str(SCENE, "scene.rad", &LoadOptions::default()).unwrap();
         let ropts = RenderOptions {
             av: DVec3::new(0.05, 0.04, 0.03),
             bv,
+            irradiance,
             ..RenderOptions::default()
         };
         let r = Renderer::with_raypath(loaded.scene, ropts, RayPath::parse(&raypath)).unwrap();
-        compare(&r, &rays, &want, bv);
+        compare(&r, &rays, &want, &opts);
     }
 }
 
 /// Asserts radfarm's colours agree with rtrace's `want` to 1e-4, that
 /// every surface is seen by 15 rays or more and most see the sun's light.
-fn compare(r: &Renderer, rays: &[Ray], want: &[([f64; 3], String)], bv: bool) {
+fn compare(r: &Renderer, rays: &[Ray], want: &[([f64; 3], String)], opts: &[&str]) {
     let (mut bad, mut lit) = (Vec::new(), 0);
     let mut hits = std::collections::BTreeMap::<&str, usize>::new();
     for (i, (ray, (w, name))) in rays.iter().zip(want).enumerate() {
@@ -191,7 +193,8 @@ fn compare(r: &Renderer, rays: &[Ray], want: &[([f64; 3], String)], bv: bool) {
     }
     assert!(
         bad.is_empty(),
-        "-bv {bv}: {} of {} rays differ:\n{}",
+        "{}: {} of {} rays differ:\n{}",
+        opts.join(" "),
         bad.len(),
         rays.len(),
         bad[..bad.len().min(12)].join("\n")

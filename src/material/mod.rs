@@ -338,9 +338,11 @@ pub fn shade<T: Tracer>(
             .has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)));
     if irrad && !mat.is_light() && !matches!(mat, Material::Antimatter { .. }) {
         return match mat {
-            Material::Trans { .. } | Material::Glass { .. } | Material::Dielectric { .. } => {
-                transfer(ctx, env, tracer)
-            }
+            // (rtrace 6.0a passes BRTDfunc too, as it does trans.)
+            Material::Trans { .. }
+            | Material::Glass { .. }
+            | Material::Dielectric { .. }
+            | Material::BrtdFunc(_) => transfer(ctx, env, tracer),
             _ => normal::shade_normal(&normal::LAMBERTIAN, ctx, env, tracer),
         };
     }
