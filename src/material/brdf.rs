@@ -207,9 +207,9 @@ pub(super) fn dirbrdf(nd: &BrdfDat, ldir: DVec3, omega: f64) -> Color {
 
 /// The source direction in the functions' coordinates, and the solid
 /// angle: the arguments of every function `dirbrdf` calls.
-fn source_args(f: &FuncMod, ldir: DVec3, omega: f64) -> [f64; 5] {
+pub(super) fn source_args(f: &FuncMod, ldir: DVec3, omega: f64) -> [f64; 4] {
     let l = DVec3::from(f.bxp.vector(ldir.to_array())) / f.bxp.sca;
-    [l.x, l.y, l.z, omega, 0.0]
+    [l.x, l.y, l.z, omega]
 }
 
 /// Call `k` of `f` with the first arguments it takes of `args`.
@@ -235,7 +235,7 @@ fn spec_value(nd: &BrdfDat, ldir: DVec3, omega: f64) -> Option<(Color, f64)> {
                     }
                     let mut vldx = [0.0; 5];
                     vldx[0] = d.value(&pt[..d.nd()]);
-                    vldx[1..].copy_from_slice(&lddx[..4]);
+                    vldx[1..].copy_from_slice(&lddx);
                     call(f, 0, &vldx, nd)?
                 }
             };

@@ -6,7 +6,7 @@
 //! sources ([`super::brdf::dirbrdf`]). Shadow rays pass it, scaled by the
 //! transmission expressions.
 
-use super::brdf::{call, dirbrdf, extra, BrdfDat, BrdfFuncs, Spec};
+use super::brdf::{call, dirbrdf, extra, source_args, BrdfDat, BrdfFuncs, Spec};
 use super::{child, ShadeContext, ShadeEnv, ShadowPass, Tracer, FTINY};
 use crate::color::{bright, Color};
 use crate::raytrace::RayType;
@@ -72,8 +72,7 @@ impl BrtdFunc {
     /// scales), `None` on a compute error.
     pub(super) fn directional(&self, nd: &BrdfDat, ldir: DVec3, omega: f64) -> Option<Color> {
         let f = &self.refl.f;
-        let l = DVec3::from(f.bxp.vector(ldir.to_array())) / f.bxp.sca;
-        let lddx = [l.x, l.y, l.z, omega];
+        let lddx = source_args(f, ldir, omega);
         let mut v = [0.0; 3];
         for i in 0..3 {
             v[i] = match self.brtd[i] {

@@ -1,6 +1,7 @@
 //! Materials and shading (Radiance's m_*.c: normal.c for plastic, metal
-//! and trans, m_mirror.c, glass.c, dielectric.c, m_clip.c for antimatter,
-//! and `m_light()` of source.c for light, illum, glow and spotlight), plus
+//! and trans, m_mirror.c, glass.c, dielectric.c, m_brdf.c for the *func
+//! and *data materials and BRTDfunc, m_clip.c for antimatter, and
+//! `m_light()` of source.c for light, illum, glow and spotlight), plus
 //! the irradiance hack of raytrace.c (`-i`).
 //!
 //! Shading is generic over a [`Tracer`] (raytrace/), which the renderer
