@@ -124,7 +124,11 @@ fn raypath_files_travel_by_content_address_under_their_names() {
     assert_eq!(worker.find("wood.hdr"), None);
     // The worker reads the scene that names them.
     let loaded = load_unpacked(&main).unwrap();
-    assert!(loaded.scene.primitives.iter().any(|p| p.name == "wood"), "{:?}", loaded.scene);
+    assert!(
+        loaded.scene.primitives.iter().any(|p| p.name == "wood"),
+        "{:?}",
+        loaded.scene
+    );
 }
 
 #[test]

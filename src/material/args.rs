@@ -170,6 +170,10 @@ pub(super) fn parse(
             v_power: r[7],
             orient: orient(p, loader)?,
         })),
+        T::Plasfunc | T::Metfunc | T::Transfunc | T::Plasdata | T::Metdata | T::Transdata => {
+            super::brdf_args::brdf_func(p, loader)?
+        }
+        T::BrtdFunc => super::brdf_args::brtd_func(p, loader)?,
         _ => return Ok(None),
     };
     Ok(Some(m))

@@ -1,6 +1,7 @@
 //! Materials and shading (Radiance's m_*.c: normal.c for plastic, metal
-//! and trans, m_mirror.c, glass.c, dielectric.c, m_clip.c for antimatter,
-//! and `m_light()` of source.c for light, illum, glow and spotlight), plus
+//! and trans, m_mirror.c, glass.c, dielectric.c, m_brdf.c for the *func
+//! and *data materials and BRTDfunc, m_clip.c for antimatter, and
+//! `m_light()` of source.c for light, illum, glow and spotlight), plus
 //! the irradiance hack of raytrace.c (`-i`).
 //!
 //! Shading is generic over a [`Tracer`] (raytrace/), which the renderer
@@ -24,6 +25,15 @@ mod aniso_peer_tests;
 mod aniso_tests;
 mod args;
 mod ashik;
+mod brdf;
+mod brdf_args;
+#[cfg(test)]
+mod brdf_args_tests;
+#[cfg(test)]
+mod brdf_peer_tests;
+#[cfg(test)]
+mod brdf_tests;
+mod brtdf;
 mod chain;
 mod glass;
 mod light;
@@ -38,6 +48,8 @@ mod tests;
 
 pub use aniso::{Aniso, Orient};
 pub use ashik::Ashik;
+pub use brdf::{BrdfFunc, BrdfFuncs, BrdfKind};
+pub use brtdf::BrtdFunc;
 pub use chain::{shade_chain, shade_surface, source_pattern, textures};
 pub use light::{spot_out, spot_solid_angle};
 
@@ -122,6 +134,13 @@ pub enum Material {
     /// `ashik2`: `4+ ux uy uz funcfile [transform] 0 8 dred dgrn dblu
     /// sred sgrn sblu u_power v_power`: Ashikhmin-Shirley.
     Ashik2(Box<Ashik>),
+    /// `plasfunc`, `metfunc`, `transfunc`, `plasdata`, `metdata`,
+    /// `transdata`: a function or data file gives the directional part
+    /// toward sources (m_brdf.c's `m_brdf2`).
+    BrdfFunc(Box<BrdfFunc>),
+    /// `BRTDfunc`: expressions for the mirror and transmitted rays,
+    /// functions toward sources (m_brdf.c's `m_brdf`).
+    BrtdFunc(Box<BrtdFunc>),
 }
 
 impl Material {
@@ -339,10 +358,12 @@ pub fn shade<T: Tracer>(
             .has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)));
     if irrad && !mat.is_light() && !matches!(mat, Material::Antimatter { .. }) {
         return match mat {
+            // (rtrace 6.0a passes BRTDfunc too, as it does trans.)
             Material::Trans { .. }
             | Material::Trans2(_)
             | Material::Glass { .. }
-            | Material::Dielectric { .. } => transfer(ctx, env, tracer),
+            | Material::Dielectric { .. }
+            | Material::BrtdFunc(_) => transfer(ctx, env, tracer),
             _ => normal::shade_normal(&normal::LAMBERTIAN, ctx, env, tracer),
         };
     }
@@ -359,6 +380,8 @@ pub fn shade<T: Tracer>(
         }
         Material::Metal2(a) => aniso::shade_aniso(a, true, ctx, env, tracer),
         Material::Ashik2(a) => ashik::shade_ashik(a, ctx, env, tracer),
+        Material::BrdfFunc(m) => brdf::shade_brdf(m, ctx, env, tracer),
+        Material::BrtdFunc(m) => brtdf::shade_brtd(m, ctx, env, tracer),
         _ => light::shade_light(mat, ctx, env, tracer),
     }
 }
@@ -389,6 +412,7 @@ pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> Shadow
         Material::Trans { .. } => normal::shadow_trans(mat, ctx, env),
         Material::Glass { .. } => glass::shadow_glass(mat, ctx, env),
         Material::Dielectric { .. } => glass::shadow_dielectric(mat, ctx),
+        Material::BrtdFunc(m) => brtdf::shadow_brtd(m, ctx),
         Material::Antimatter { modifiers, .. } => ShadowPass::Through {
             factor: Color::ONE,
             dir: ctx.dir,

@@ -107,6 +107,9 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Mixdata | T::Mixpict => AtLeast(0),
         // The text patterns check their own (text/).
         T::Brighttext | T::Colortext | T::Mixtext => AtLeast(0),
+        T::Plasfunc | T::Metfunc | T::Plasdata | T::Metdata => AtLeast(4),
+        T::Transfunc | T::Transdata => AtLeast(6),
+        T::BrtdFunc => AtLeast(9),
         _ => return None,
     };
     let strings = match ptype {
@@ -118,6 +121,9 @@ fn layout(ptype: PrimType) -> Option<(Count, Count, Count)> {
         T::Mirror | T::Illum => OneOf(&[0, 1]),
         T::Antimatter => AtLeast(1),
         T::Plastic2 | T::Metal2 | T::Trans2 | T::Ashik2 => AtLeast(4),
+        T::Plasfunc | T::Metfunc | T::Transfunc => AtLeast(2),
+        T::Plasdata | T::Metdata | T::Transdata => AtLeast(4),
+        T::BrtdFunc => AtLeast(10),
         _ => Exactly(0),
     };
     // Radiance's patterns never look at integer arguments.
