@@ -188,7 +188,9 @@ impl SourceSet {
         for (i, s) in self.sources.iter().enumerate() {
             if s.is_distant()
                 && !s.illum
-                && 2.0 * std::f64::consts::PI * (1.0 - s.sloc.dot(dir)) <= s.ss2
+                // Radiance keeps `ss2` as a float, whose rounding puts the
+                // edge of a 180-degree source (a sky) inside it.
+                && 2.0 * std::f64::consts::PI * (1.0 - s.sloc.dot(dir)) <= f64::from(s.ss2 as f32)
             {
                 if !s.skip {
                     return Some(i);
