@@ -222,3 +222,28 @@ fn cylinder_light_irradiance() {
     let off = set.value(DVec3::new(0.7, 0.3, 0.0), 1.0, &irradiance_opts());
     check(off, [1.849811; 3], "tube rtrace off axis");
 }
+
+/// A ray exactly on the edge of a 180-degree distant glow sees it: Radiance
+/// stores the solid angle as a float, rounded up past 2 pi (the test suite's
+/// `glass` views look straight up at such a west sky).
+#[test]
+fn the_edge_of_a_hemisphere_source_is_inside_it() {
+    let text = "void glow g 0 0 4 1 .5 .25 0\ng source west 0 0 4 -1 0 0 180\n";
+    let loaded = crate::scene::parse_str(text, "t.rad", &Default::default()).unwrap();
+    let opts = crate::raytrace::RenderOptions::default();
+    let r = crate::render::Renderer::new(loaded.scene, opts).unwrap();
+    let key = crate::random::RandomKey::pixel(0, 0, 0, 0);
+    let up = crate::raytrace::Ray::new(glam::DVec3::ZERO, glam::DVec3::Z);
+    assert_eq!(
+        r.trace_primary(&up, f64::INFINITY, key),
+        crate::color::Color::new(1.0, 0.5, 0.25)
+    );
+    let east = crate::raytrace::Ray::new(
+        glam::DVec3::ZERO,
+        glam::DVec3::new(1e-6, 0.0, 1.0).normalize(),
+    );
+    assert_eq!(
+        r.trace_primary(&east, f64::INFINITY, key),
+        crate::color::Color::ZERO
+    );
+}
