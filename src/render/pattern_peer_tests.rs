@@ -3,7 +3,8 @@
 //! are deterministic): a colorfunc before a material and one after it, a
 //! texfunc on a mirror-like metal and on trans, a mixfunc of two materials
 //! and of a material and void, and a brightfunc on a glow seen directly
-//! and in the metal. All but 2 of 560 rays must agree to 1e-4 relative,
+//! and in the metal, a texfunc on a rough metal (whose lobe rtrace does
+//! not widen by the source size). All but 2 of 560 rays must agree to 1e-4 relative,
 //! and every one to 1e-2.
 
 use super::Renderer;
@@ -37,6 +38,7 @@ after plastic white 0 0 5 .8 .8 .8 0 0
 void texfunc bumps 6 bx by bz pat.cal -s 2
 0 0
 bumps metal shiny 0 0 5 .8 .8 .8 .9 0
+bumps metal roughm 0 0 5 .8 .8 .8 .9 .03
 bumps trans clear 0 0 7 .8 .8 .8 0 0 .7 1
 void plastic blue 0 0 5 .1 .1 .6 0 0
 void mixfunc mix 4 white blue mixc pat.cal
@@ -53,6 +55,7 @@ shiny polygon mirror 0 0 12 4 -4 0 4 4 0 4 4 4 4 -4 4
 holes polygon screen 0 0 12 -4 -3 0 -4 3 0 -4 3 3 -4 -3 3
 clear polygon pane 0 0 12 -1 3 .5 1 3 .5 1 3 2.5 -1 3 2.5
 g sphere lamp 0 0 4 0 -3 2 .7
+roughm polygon rtile 0 0 12 1 -6 .01 6 -6 .01 6 -2 .01 1 -2 .01
 ";
 
 /// View rays on a grid from a point above the scene, and a few aimed at
@@ -105,7 +108,7 @@ fn patterns_textures_and_mixtures_match_rtrace() {
     let input_file = dir.path().join("rays.txt");
     std::fs::write(&input_file, input).unwrap();
     let out = Command::new(bin.join("rtrace"))
-        .args(["-h", "-ab", "0", "-av", "0", "0", "0", "-ov"])
+        .args(["-h", "-ab", "0", "-av", "0", "0", "0", "-st", "1", "-ov"])
         .arg(&oct_file)
         .env("RAYPATH", &raypath)
         .stdin(std::fs::File::open(&input_file).unwrap())
@@ -127,7 +130,12 @@ fn patterns_textures_and_mixtures_match_rtrace() {
     assert_eq!(want.len(), rays.len());
     let loaded = parse_str(SCENE, "scene.rad", &LoadOptions::default()).unwrap();
     let rp = RayPath::parse(&raypath);
-    let r = Renderer::with_raypath(loaded.scene, RenderOptions::default(), rp).unwrap();
+    // -st 1: no sampled rough reflection, so the rough tile is exact too.
+    let opts = RenderOptions {
+        st: 1.0,
+        ..RenderOptions::default()
+    };
+    let r = Renderer::with_raypath(loaded.scene, opts, rp).unwrap();
     let (mut bad, mut far, mut lit) = (Vec::new(), Vec::new(), 0);
     for (i, (ray, w)) in rays.iter().zip(&want).enumerate() {
         let c = r.trace_primary(ray, f64::INFINITY, RandomKey::pixel(0, i as u32, 0, 0));
