@@ -20,6 +20,27 @@ fn irradiance(ctx: &ShadeContext, env: &ShadeEnv) -> bool {
             .has(RayType(!(RayType::PRIMARY.0 | RayType::TRANS.0)))
 }
 
+/// Whether `mat` applies its own modifiers at this hit: antimatter never
+/// does, and an illum or a mirror that shows its alternate material does
+/// not (m_light and m_mirror hand the ray on before `raytexture`; the
+/// patterns of an illum are its light distribution, evaluated for the
+/// shadow rays that reach it as a source).
+fn own_textures(mat: &Material, ctx: &ShadeContext) -> bool {
+    match mat {
+        Material::Antimatter { .. } | Material::Illum { .. } => false,
+        Material::Mirror {
+            alternate: Some(_), ..
+        } => {
+            let sampled = ctx
+                .state
+                .ctype
+                .has(RayType(RayType::AMBIENT.0 | RayType::SPECULAR.0));
+            sampled && ctx.rod() > 0.0
+        }
+        _ => true,
+    }
+}
+
 /// The radiance of the hit of `ctx` shaded from modifier `first` on, or
 /// `None` if the chain holds no material (Radiance's `rayshade`
 /// returning 0). `ctx.pcol` and `ctx.pert` are updated by what the chain
@@ -33,7 +54,7 @@ pub fn shade_chain<T: Tracer>(
     let mut m = first;
     while let Some(i) = m {
         if let Some(mat) = env.materials.get(i) {
-            if !(irradiance(ctx, env) || matches!(mat, Material::Antimatter { .. })) {
+            if !irradiance(ctx, env) && own_textures(mat, ctx) {
                 textures(env.materials.modifier(i), ctx, env);
             }
             return Some(shade(mat, ctx, env, tracer));
@@ -165,7 +186,7 @@ pub fn shadow_chain(
     let mut m = first;
     while let Some(i) = m {
         if let Some(mat) = env.materials.get(i) {
-            if !matches!(mat, Material::Antimatter { .. }) {
+            if own_textures(mat, ctx) {
                 textures(env.materials.modifier(i), ctx, env);
             }
             return Some(shadow_pass(mat, ctx, env));

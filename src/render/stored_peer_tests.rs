@@ -2,7 +2,8 @@
 //! (as pattern_peer_tests.rs does for the function types): brightdata and
 //! colordata on data files of our own, colorpict and mixpict on a picture
 //! of Radiance's test suite, texdata, mixdata, and the three text types
-//! with Radiance's Helvetica font.
+//! with Radiance's Helvetica font; and an illum whose light distribution
+//! (a colordata) must not tint its glass alternate.
 
 use super::Renderer;
 use crate::random::RandomKey;
@@ -63,6 +64,11 @@ btm polygon t1 0 0 12 -7 -7 .02 -1 -7 .02 -1 -4 .02 -7 -4 .02
 ctm polygon t2 0 0 12 1 -7 .02 7 -7 .02 7 -4 .02 1 -4 .02
 mt polygon t3 0 0 12 -7 1 .02 -1 1 .02 -1 5 .02 -7 5 .02
 tdm sphere ball 0 0 4 3 4 1 1
+void glass pane 0 0 3 .9 .9 .9
+void colordata idist 8 half half half d1.dat d1.dat d1.dat pat.cal ang
+0 0
+idist illum win 1 pane 0 3 5 5 5
+win polygon wpane 0 0 12 -3 -3 4 3 -3 4 3 3 4 -3 3 4
 ";
 
 #[test]
