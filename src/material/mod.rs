@@ -305,8 +305,9 @@ pub enum ShadowPass {
 
 /// How a shadow ray passes the surface of `ctx` made of `mat` (the SHADOW
 /// branches of Radiance's material routines): opaque materials block;
-/// trans (zero roughness), glass and dielectric transmit; antimatter and
-/// back faces under `-bv-` let it through; an illum that is not the
+/// trans (zero roughness), glass and dielectric transmit; antimatter lets
+/// it through (plastic, metal and mirror block it on either side, also
+/// under `-bv-`, as rtrace 6.0a does); an illum that is not the
 /// aimed-at source passes to its alternate material. The anisotropic
 /// types block every shadow ray, trans2 and back faces included (aniso.c
 /// and ashikhmin.c answer shadow rays before anything else).
@@ -330,15 +331,6 @@ pub fn shadow_pass(mat: &Material, ctx: &ShadeContext, env: &ShadeEnv) -> Shadow
                 state: ctx.state,
             },
         },
-        Material::Plastic { .. } | Material::Metal { .. } | Material::Mirror { .. }
-            if ctx.back && !env.opts.bv =>
-        {
-            ShadowPass::Through {
-                factor: Color::ONE,
-                dir: ctx.dir,
-                state: ctx.state,
-            }
-        }
         _ => ShadowPass::Blocked,
     }
 }

@@ -13,7 +13,7 @@
 //! would block it there (`shadow_pass_at`), and the source's own surface
 //! is not nearer. The full walk then gives 0 too, whatever lies before the
 //! blocker: an opaque surface stops it, and every surface it can pass
-//! keeps the ray on its line (trans, glass, back faces under `-bv-`,
+//! keeps the ray on its line (trans, glass,
 //! illums, clipped or material-less surfaces) and, since the blocker's
 //! modifier is in no antimatter's list, cannot make it passable. So:
 //! - only surfaces whose material is opaque for shadow rays are

@@ -113,10 +113,12 @@ fn a_blocker_beyond_the_source_or_behind_the_origin_does_not_block() {
 }
 
 #[test]
-fn a_back_face_blocks_only_under_bv() {
-    // The square's normal points up, the ray comes from below.
+fn a_back_face_blocks_with_and_without_bv() {
+    // The square's normal points up, the ray comes from below: rtrace 6.0a
+    // blocks the shadow ray under -bv- too (normal.c stops shadow rays
+    // before it looks at the back).
     let open = scene(&[("paint", 5.0)], "", false);
-    assert_eq!(shadow_up(&open, 0.0, 0.0, Some(sq(0))), (Color::ONE, false));
+    assert_eq!(shadow_up(&open, 0.0, 0.0, Some(sq(0))), (Color::ZERO, true));
     let closed = scene(&[("paint", 5.0)], "", true);
     assert_eq!(
         shadow_up(&closed, 0.0, 0.0, Some(sq(0))),
