@@ -21,7 +21,7 @@ red polygon floor 0 0 12 0 0 0 4 0 0 4 4 0 0 4 0\n\
 red2 sphere ball 0 0 4 1 1 1 .5\n\
 red3 cone c 0 0 8 0 0 0 0 0 1 .5 .1\n\
 lamp ring disk 0 0 8 2 2 3 0 0 -1 0 .2\n\
-void texfunc wavy 4 dx dy dz f.cal 0 1 .1\n\
+void prism1 wavy 4 dx dy dz f.cal 0 1 .1\n\
 wavy metal shiny 0 0 5 .8 .8 .8 .9 0\n\
 !genbox red box 1 2 3 -b .1\n\
 !genbox shiny box2 1 1 1 -r .1 | xform -rz 30 -t 2 0 0\n\
@@ -237,7 +237,7 @@ fn the_built_in_scene_loads_and_round_trips() {
     assert_eq!(l.scene.primitives.len(), 10 + 26 + 26);
     assert_eq!(
         l.warnings,
-        ["skipped 1 primitive of unsupported type \"texfunc\""]
+        ["skipped 1 primitive of unsupported type \"prism1\""]
     );
     let back = parse_str(&write_rad(&l.scene), "w.rad", &opts).unwrap();
     assert_eq!(back.scene.primitives.len(), l.scene.primitives.len());
