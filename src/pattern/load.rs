@@ -201,8 +201,15 @@ impl<'a> FuncLoader<'a> {
                 _ => 1,
             });
             let params: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
+            // Radiance's `funvalue` passes its n values whatever the
+            // definition takes: one defined with fewer sees the first ones.
+            let used = prog.params(name).map_or(n, |p| p.min(n));
             let wrapper = format!("radfarm`call{k}");
-            let text = format!("{wrapper}({p}) : {name}({p});", p = params.join(","));
+            let text = format!(
+                "{wrapper}({}) : {name}({});",
+                params.join(","),
+                params[..used].join(",")
+            );
             prog.add_defs(crate::cal::parse_defs(
                 &text,
                 &format!("string argument \"{name}\""),

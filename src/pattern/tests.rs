@@ -202,3 +202,29 @@ fn rayinit_from_the_peer_loads_for_every_pattern() {
     assert!(ctx.pcol.x > 0.0 && ctx.pcol.x.is_finite());
     assert!(Path::new(&lib.join("skybright.cal")).exists());
 }
+
+#[test]
+fn a_data_function_defined_with_fewer_parameters_sees_the_first_values() {
+    // texdata passes three values to each function (t_data.c); Radiance's
+    // suite defines `tdxf(d) = d` with one (mixtex.mat).
+    let cal = (
+        "t.cal",
+        "tdx(d) = 2*d; tdy(a, b) = a + b; tdz(a, b, c) = c; u = Px;",
+    );
+    let (_d, rp) = lib(&[
+        RAYINIT,
+        cal,
+        ("a.dat", "1\n0 1 2\n1 2\n"),
+        ("b.dat", "1\n0 1 2\n10 20\n"),
+        ("c.dat", "1\n0 1 2\n100 200\n"),
+    ]);
+    let t = table(
+        "void texdata tex 8 tdx tdy tdz a.dat b.dat c.dat t.cal u\n0\n0\n",
+        &rp,
+    )
+    .unwrap();
+    let mut ctx = hit(DVec3::new(1.0, 0.0, 0.0));
+    t.apply(t.get(0).unwrap(), &mut ctx, None);
+    // At u = 1: the values are 2, 20, 200.
+    assert_eq!(ctx.pert, DVec3::new(4.0, 22.0, 200.0));
+}
