@@ -92,12 +92,13 @@ fn string_arguments_are_read_as_radiance_reads_them() {
     let (_d, rp) = lib(&[("f.cal", CAL), ANG]);
     let (_, t) = table(text, &rp).unwrap();
     let arities = |f: &crate::pattern::FuncMod| f.calls.iter().map(|c| c.1).collect::<Vec<_>>();
-    // A function of fewer parameters takes the first of the arguments.
+    // A function of fewer parameters takes the first of the arguments:
+    // the loader's wrapper takes all four and hands `k3` the first three.
     let Some(Material::BrdfFunc(a)) = t.get(0) else {
         panic!()
     };
     assert_eq!((a.kind, a.spec, a.trans), (BrdfKind::Metal, 0.1, 0.0));
-    assert_eq!(arities(&a.funcs.f), [3]);
+    assert_eq!(arities(&a.funcs.f), [4]);
     // BRTDfunc calls each named function once, "0" not at all, and
     // lights sources by them unless the first begins with 0.
     let Some(Material::BrtdFunc(b)) = t.get(1) else {
@@ -119,7 +120,7 @@ fn string_arguments_are_read_as_radiance_reads_them() {
     };
     assert_eq!(c.brtd, [None, Some(0), Some(1)]);
     assert!(!c.directional);
-    assert_eq!(arities(&c.refl.f), [3, 4]);
+    assert_eq!(arities(&c.refl.f), [4, 4]);
     // The data function of 4 parameters gets the value and the source's
     // x, y, z; one coordinate function per dimension, up to the transform.
     let Some(Material::BrdfFunc(d)) = t.get(3) else {
@@ -127,7 +128,7 @@ fn string_arguments_are_read_as_radiance_reads_them() {
     };
     assert_eq!((d.kind, d.trans, d.tspec), (BrdfKind::Trans, 0.5, 0.4));
     assert_eq!(d.funcs.data.as_ref().map(|x| x.nd()), Some(2));
-    assert_eq!(arities(&d.funcs.f), [4, 3, 4]);
+    assert_eq!(arities(&d.funcs.f), [5, 4, 4]);
     assert!(
         (d.funcs.f.bxp.m[0][1] + 0.5).abs() < 1e-12,
         "{:?}",
